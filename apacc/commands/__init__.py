@@ -1,0 +1,1 @@
+"""`apacc` subcommands, one module each (see apacc.cli)."""

@@ -1,0 +1,164 @@
+"""The dataflow IR: a networkx DiGraph of scalar operations (docs/ir.md).
+
+Nodes are ints.  Every node has the attributes
+
+    op    -- "input" | "const" | "add" | "mul" | "neg" | "output"
+    args  -- tuple of operand node ids, in order (authoritative; x + x is args (x, x))
+    name  -- input/output: the scalar's name, e.g. "q[1]", "tau[6]";
+             const: the constant's source name ("m[2]", "Kp") or None for a literal
+    value -- const only: the value as a Python float
+    opaque -- const only: True when passes must not use the value (`--no-fold`: a robot
+             parameter kept as an opaque constant register); False otherwise
+    span  -- `Span` of the source text the node came from, or None
+
+and there is an edge u -> v exactly when u is among v's args.  Arity: input and const
+take 0 args, neg and output 1, add and mul 2.  `g.graph["next_id"]` is the next free id,
+so ids grow in creation order, which every pass keeps as its tie-break: the same source
+always gives the same graph.  The scheduler sees graphs without "neg" (the last pass
+lowers each to a multiply by the constant -1).
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+import networkx as nx
+
+OPS = ("input", "const", "add", "mul", "neg", "output")
+ARITY = {"input": 0, "const": 0, "add": 2, "mul": 2, "neg": 1, "output": 1}
+COMMUTATIVE = frozenset({"add", "mul"})
+
+
+@dataclass(frozen=True)
+class Span:
+    """Where a node came from: 1-based line and column of the start and end of the text,
+    and `label`, the source statement (or equation) it belongs to, for listings and plots."""
+
+    file: str
+    line: int
+    col: int
+    end_line: int
+    end_col: int
+    label: str = ""
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}:{self.col}"
+
+
+def new_graph() -> nx.DiGraph:
+    """An empty IR graph."""
+    g = nx.DiGraph()
+    g.graph["next_id"] = 0
+    return g
+
+
+def add_node(
+    g: nx.DiGraph,
+    op: str,
+    args: Iterable[int] = (),
+    *,
+    name: str | None = None,
+    value: float | None = None,
+    span: Span | None = None,
+    opaque: bool = False,
+) -> int:
+    """Add one node and its operand edges; return its id."""
+    args = tuple(args)
+    if op not in ARITY:
+        raise ValueError(f"unknown op {op!r}")
+    if len(args) != ARITY[op]:
+        raise ValueError(f"{op} takes {ARITY[op]} operands, got {len(args)}")
+    if (op == "const") != (value is not None):
+        raise ValueError("a const node, and only a const node, has a value")
+    n = g.graph["next_id"]
+    g.graph["next_id"] = n + 1
+    g.add_node(n, op=op, args=args, name=name, value=None if value is None else float(value),
+               span=span, opaque=opaque)
+    for a in args:
+        g.add_edge(a, n)
+    return n
+
+
+def op(g: nx.DiGraph, n: int) -> str:
+    return g.nodes[n]["op"]
+
+
+def args(g: nx.DiGraph, n: int) -> tuple[int, ...]:
+    return g.nodes[n]["args"]
+
+
+def users(g: nx.DiGraph, n: int) -> list[int]:
+    """Nodes that read n, in id order."""
+    return sorted(g.successors(n))
+
+
+def set_args(g: nx.DiGraph, n: int, new_args: Iterable[int]) -> None:
+    """Replace n's operands, keeping the edges in step."""
+    new_args = tuple(new_args)
+    if len(new_args) != ARITY[op(g, n)]:
+        raise ValueError(f"{op(g, n)} takes {ARITY[op(g, n)]} operands")
+    for a in set(args(g, n)) - set(new_args):
+        g.remove_edge(a, n)
+    for a in new_args:
+        g.add_edge(a, n)
+    g.nodes[n]["args"] = new_args
+
+
+def replace_uses(g: nx.DiGraph, old: int, new: int) -> None:
+    """Make every reader of `old` read `new` instead (old itself stays)."""
+    for u in users(g, old):
+        set_args(g, u, (new if a == old else a for a in args(g, u)))
+
+
+def nodes_of(g: nx.DiGraph, kind: str) -> list[int]:
+    """All nodes of one op, in id order."""
+    return sorted(n for n, d in g.nodes(data=True) if d["op"] == kind)
+
+
+def inputs(g: nx.DiGraph) -> list[int]:
+    return nodes_of(g, "input")
+
+
+def outputs(g: nx.DiGraph) -> list[int]:
+    return nodes_of(g, "output")
+
+
+def constants(g: nx.DiGraph) -> list[int]:
+    return nodes_of(g, "const")
+
+
+def topological(g: nx.DiGraph) -> list[int]:
+    """Nodes in a deterministic topological order (smallest id first among ready nodes)."""
+    return list(nx.lexicographical_topological_sort(g))
+
+
+def op_counts(g: nx.DiGraph) -> dict[str, int]:
+    """The counts `--stats` prints. A neg costs one MU multiply, so `mul_ops` includes it."""
+    c = Counter(d["op"] for _, d in g.nodes(data=True))
+    return {
+        "mul_ops": c["mul"] + c["neg"],
+        "add_ops": c["add"],
+        "neg_ops": c["neg"],
+        "constants": c["const"],
+        "inputs": c["input"],
+        "outputs": c["output"],
+    }
+
+
+def check(g: nx.DiGraph) -> None:
+    """Raise ValueError unless g is a well-formed IR graph (arity, edges mirror args, DAG,
+    outputs are sinks, output names unique)."""
+    for n, d in g.nodes(data=True):
+        if d["op"] not in ARITY or len(d["args"]) != ARITY[d["op"]]:
+            raise ValueError(f"node {n}: bad op or arity")
+        if set(g.predecessors(n)) != set(d["args"]):
+            raise ValueError(f"node {n}: edges do not match args")
+        if d["op"] == "output" and g.out_degree(n):
+            raise ValueError(f"node {n}: an output is read")
+    if not nx.is_directed_acyclic_graph(g):
+        raise ValueError("the graph has a cycle")
+    names = [g.nodes[n]["name"] for n in outputs(g)]
+    if len(names) != len(set(names)):
+        raise ValueError("two outputs share a name")
