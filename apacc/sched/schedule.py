@@ -10,6 +10,9 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
+SCHEDULERS = ("list", "cpsat")
+DEFAULT_SCHEDULER = "list"
+
 
 @dataclass(frozen=True)
 class Bounds:

@@ -1,0 +1,153 @@
+"""`apacc compile`: DSL source -> verified `.bin` (docs/compiler.md)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from apacc.errors import ApaccError
+from apacc.fileio import write_atomic
+from apacc.sched.schedule import DEFAULT_SCHEDULER, SCHEDULERS
+
+
+def define(text: str) -> tuple[str, float]:
+    """Parse one `-D NAME=VALUE`."""
+    name, sep, value = text.partition("=")
+    try:
+        if not sep or not name.strip():
+            raise ValueError
+        return name.strip(), float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected NAME=VALUE with a number, got {text!r}") from None
+
+
+def add_compile_options(p: argparse.ArgumentParser) -> None:
+    """The options every command that compiles shares (compile, verify)."""
+    p.add_argument("--scheduler", choices=SCHEDULERS, default=DEFAULT_SCHEDULER,
+                   help=f"list: critical-path list scheduling, well under a second (default "
+                        f"{DEFAULT_SCHEDULER}); cpsat: OR-Tools CP-SAT, hinted by the list "
+                        "schedule, up to --time-limit")
+    p.add_argument("--time-limit", type=float, default=60.0, metavar="SEC",
+                   help="CP-SAT time limit in seconds (default 60)")
+    p.add_argument("--registers", type=int, metavar="N",
+                   help="register budget (default: all 256 of the RF)")
+    p.add_argument("--no-fold", action="store_true",
+                   help="keep every robot parameter an opaque constant register")
+    p.add_argument("-D", dest="defines", action="append", type=define, default=[],
+                   metavar="NAME=VALUE", help="override a const declaration, e.g. -D Kp=50")
+
+
+def options_from(args: argparse.Namespace):
+    from apacc.compiler import Options
+
+    if args.registers is not None and args.registers < 1:
+        raise ApaccError(f"error: --registers must be positive, got {args.registers}")
+    return Options(scheduler=args.scheduler, registers=args.registers,
+                   time_limit=args.time_limit, fold=not args.no_fold,
+                   defines=tuple(args.defines))
+
+
+def register(sub) -> None:
+    p = sub.add_parser("compile", help="compile a DSL source to a .bin program",
+                       description="Compile an apacc DSL source (e.g. examples/ne_dynamics.apl) "
+                                   "into a verified APAC program.")
+    p.add_argument("source", nargs="?", help="DSL source file")
+    p.add_argument("-o", "--output", metavar="OUT.bin", help="write the program container")
+    add_compile_options(p)
+    p.add_argument("--emit", choices=("ir", "dot", "lowered-ir", "asm"),
+                   help="print the optimised IR, its Graphviz DOT, the IR before the passes, "
+                        "or the annotated program listing on stdout")
+    p.add_argument("--asm", metavar="FILE", help="write the annotated program listing")
+    p.add_argument("--stats", action="store_true",
+                   help="print op counts after each pass and the schedule's figures")
+    p.add_argument("--stats-json", metavar="FILE", help="write the same figures as JSON")
+    p.add_argument("--passes", action="store_true", help="list the IR passes and exit")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from apacc.backend.container import pack
+    from apacc.backend.listing import format_listing
+    from apacc.compiler import compile_text, optimise
+    from apacc.ir.passes import describe_passes
+
+    if args.passes:
+        print(describe_passes())
+        return 0
+    if not args.source:
+        raise ApaccError("error: no source file given (apacc compile SRC -o OUT.bin)")
+    text = Path(args.source).read_text()
+    options = options_from(args)
+    if args.emit in IR_VIEWS and not (args.output or args.asm or args.stats or args.stats_json):
+        lowered, graph, _, diagnostics, _ = optimise(text, args.source, options)
+        print_warnings(diagnostics)
+        print(IR_VIEWS[args.emit](lowered, graph), end="")
+        return 0
+    compiled = compile_text(text, args.source, options, log=sys.stderr)
+    print_warnings(compiled.diagnostics)
+    listing = format_listing(compiled.image, compiled.annotations)
+    outputs = {}
+    if args.output:
+        outputs[args.output] = pack(compiled.image)
+    if args.asm:
+        outputs[args.asm] = listing
+    if args.stats_json:
+        outputs[args.stats_json] = json.dumps(stats_json(compiled), indent=2, sort_keys=True)
+    for path, data in outputs.items():
+        write_atomic(path, data)
+    if args.emit == "asm":
+        print(listing, end="")
+    elif args.emit:
+        print(IR_VIEWS[args.emit](compiled.lowered, compiled.graph), end="")
+    if args.stats:
+        print(format_stats(compiled))
+    return 0
+
+
+def _dump(which: str, dot: bool = False):
+    def view(lowered, graph) -> str:
+        from apacc.ir.dump import dump_dot, dump_text
+
+        g = lowered if which == "lowered" else graph
+        return dump_dot(g) if dot else dump_text(g)
+
+    return view
+
+
+IR_VIEWS = {"ir": _dump("optimised"), "dot": _dump("optimised", dot=True),
+            "lowered-ir": _dump("lowered")}
+
+
+def print_warnings(diagnostics) -> None:
+    if diagnostics.items:
+        print(diagnostics.render(), file=sys.stderr)
+
+
+def stats_json(compiled) -> dict:
+    return {**compiled.stats, "passes": [{"pass": n, **c} for n, c in compiled.pass_stats]}
+
+
+def format_stats(compiled) -> str:
+    """Op counts after each pass, then the schedule's figures, as a text table."""
+    cols = ("mul_ops", "add_ops", "neg_ops", "constants", "inputs", "outputs")
+    heads = ("mul", "add", "neg", "const", "in", "out")
+    width = max(len(n) for n, _ in compiled.pass_stats)
+    lines = [f"{'pass':<{width}} " + " ".join(f"{h:>6}" for h in heads)]
+    for name, counts in compiled.pass_stats:
+        lines.append(f"{name:<{width}} " + " ".join(f"{counts[c]:>6}" for c in cols))
+    s = compiled.stats
+    m = compiled.options.machine
+    lines += [
+        "",
+        f"schedule      {s['schedule_cycles']} cycles per set point ({s['scheduler']}, "
+        f"{s['solver_status']}), {s['schedule_cycles'] * m.cycle_us:.1f} us at "
+        f"{m.cycle_ns:g} ns",
+        f"lower bound   {s['lower_bound']} (resource {s['resource_bound']}, critical path "
+        f"{s['critical_path_bound']}); gap {100 * s['gap']:.1f} %",
+        f"registers     {s['registers_used']} of {s['register_budget']}",
+        f"program       {s['pm_words']} of {m.pm_words} PM words",
+    ]
+    return "\n".join(lines)

@@ -1,0 +1,35 @@
+"""`apacc verify`: compile, simulate random set points, check bit-exactness and accuracy."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from apacc.commands.compile import add_compile_options, options_from
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "verify", help="prove a compiled program right on random set points",
+        description="Compile SRC, run it on the simulator in batch mode for N random set "
+                    "points, and compare with the IR in APAC arithmetic (must be bit-identical) "
+                    "and in float64, and for the N-E example with apacc.dynamics "
+                    "(docs/verify.md). Exit 1 on any failure.")
+    p.add_argument("source", help="DSL source file")
+    p.add_argument("--samples", type=int, default=1000, metavar="N",
+                   help="random set points (default 1000)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    add_compile_options(p)
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from apacc.compiler import compile_text
+    from apacc.verify import verify_program
+
+    compiled = compile_text(Path(args.source).read_text(), args.source, options_from(args),
+                            log=sys.stderr)
+    result = verify_program(compiled, samples=max(1, args.samples), seed=args.seed)
+    print(result.format())
+    return 0 if result.ok else 1
