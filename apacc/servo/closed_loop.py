@@ -1,0 +1,198 @@
+"""The closed servo loop: a controller driving the simulated arm along a trajectory, tick by
+tick, and its tracking report (docs/servo.md, "Closed loop").
+
+Every tick j (time t_j = j tick) the encoders are sampled, the controller is called with the
+measured state and the tick's `SetpointState`, and its torque is applied through the
+amplifiers' zero-order hold until t_{j+1} (apacc/servo/plant.py).  With `compute_delay` > 0
+the new torque takes effect that long after the sample (the servo's computing time; the
+previous torque holds meanwhile).  The arm starts exactly on the trajectory (q_0, qd_0) unless
+told otherwise.
+
+`LoopResult` keeps the desired and measured motion and the torques per tick, and reports the
+tracking error e = q_d - q per joint (maximum of |e| and RMS over the run).  `loop_report`
+and `LoopResult.to_json` give the numbers for machines (keys `max_error_<label>` for every
+controller, e.g. `max_error_computed_torque` and `max_error_pd`, and `cycles_per_tick`);
+`format_loop_table` gives them for people.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from apacc.dynamics import Robot, puma560
+from apacc.errors import ApaccError
+from apacc.servo.controllers import SetpointState
+from apacc.servo.plant import DEFAULT_STEP, Plant
+from apacc.servo.trajectory import Trajectory
+
+Controller = Callable[[int, np.ndarray, np.ndarray, SetpointState], np.ndarray]
+
+
+@dataclass(frozen=True, eq=False)
+class LoopResult:
+    """One closed-loop run.  Arrays are (ticks, joints); row j is tick j.
+
+    tau is the torque commanded at tick j as the amplifiers deliver it (saturated);
+    cycles_per_tick is the
+    controller's own count (the simulated APAC's), None for the float64 controllers."""
+
+    label: str
+    trajectory: str
+    tick: float
+    time: np.ndarray
+    q_desired: np.ndarray
+    qd_desired: np.ndarray
+    q_actual: np.ndarray
+    qd_actual: np.ndarray
+    tau: np.ndarray
+    cycles_per_tick: int | None = None
+
+    @property
+    def error(self) -> np.ndarray:
+        """Tracking error q_d - q per tick and joint (rad)."""
+        return self.q_desired - self.q_actual
+
+    @property
+    def max_error_per_joint(self) -> np.ndarray:
+        return np.max(np.abs(self.error), axis=0)
+
+    @property
+    def rms_error_per_joint(self) -> np.ndarray:
+        return np.sqrt(np.mean(self.error**2, axis=0))
+
+    @property
+    def max_error(self) -> float:
+        """The maximum of |q_d - q| over joints and time (rad)."""
+        return float(np.max(self.max_error_per_joint))
+
+    @property
+    def max_torque_per_joint(self) -> np.ndarray:
+        return np.max(np.abs(self.tau), axis=0)
+
+    def to_json(self, *others: LoopResult) -> str:
+        """`loop_report` of this run and `others` as JSON text (sorted keys)."""
+        return json.dumps(loop_report((self, *others)), indent=2, sort_keys=True) + "\n"
+
+
+def run_closed_loop(
+    trajectory: Trajectory,
+    controller: Controller,
+    robot: Robot | None = None,
+    step: float = DEFAULT_STEP,
+    compute_delay: float = 0.0,
+    torque_limit=None,
+    q0=None,
+    qd0=None,
+    label: str | None = None,
+) -> LoopResult:
+    """Servo `robot` (the PUMA 560 by default) along `trajectory` with `controller`.
+
+    step          -- longest RK4 step of the plant (s), well below the tick
+    compute_delay -- seconds from the encoder sample to the new torque, 0 <= delay < tick
+    torque_limit  -- amplifier saturation (N m), a number or one per joint; None: none
+    q0, qd0       -- initial state; default the trajectory's first set point
+    label         -- name in reports; default the controller's `label` attribute"""
+    robot = robot if robot is not None else puma560()
+    if trajectory.joints != robot.n:
+        raise ApaccError(f"trajectory has {trajectory.joints} joints, {robot.name} has {robot.n}")
+    if not 0.0 <= compute_delay < trajectory.tick:
+        raise ApaccError(
+            f"compute delay {compute_delay} s must be in [0, tick = {trajectory.tick} s)"
+        )
+    plant = Plant(
+        robot,
+        trajectory.q[0] if q0 is None else q0,
+        trajectory.qd[0] if qd0 is None else qd0,
+        step=step,
+        torque_limit=torque_limit,
+    )
+    ticks, per = trajectory.ticks, trajectory.ticks_per_segment
+    q_d, qd_d, qdd_d = trajectory.desired(np.arange(ticks))
+    words = trajectory.host_word_table().reshape(trajectory.segments, -1)
+    q_actual, qd_actual = np.empty_like(q_d), np.empty_like(q_d)
+    applied = np.empty_like(q_d)
+    previous = None
+    for j in range(ticks):
+        q, qd = plant.sample()
+        q_actual[j], qd_actual[j] = q, qd
+        segment = j // per
+        setpoint = SetpointState(
+            j, segment, j - segment * per, words[segment], q_d[j], qd_d[j], qdd_d[j]
+        )
+        tau = _torque(controller(j, q, qd, setpoint), robot, j)
+        plant.hold(tau if previous is None else previous, compute_delay)
+        plant.hold(tau, trajectory.tick - compute_delay)
+        applied[j] = plant.applied(tau)
+        previous = tau
+    return LoopResult(
+        label=label if label is not None else str(getattr(controller, "label", "controller")),
+        trajectory=trajectory.name,
+        tick=trajectory.tick,
+        time=trajectory.tick_times(),
+        q_desired=q_d,
+        qd_desired=qd_d,
+        q_actual=q_actual,
+        qd_actual=qd_actual,
+        tau=applied,
+        cycles_per_tick=getattr(controller, "cycles_per_tick", None),
+    )
+
+
+def loop_report(results) -> dict:
+    """The numbers of one or more runs (distinct labels) for JSON.
+
+    Per run: max_error_<label> (rad, over joints and time), max_error_per_joint_<label>,
+    rms_error_<label> (per joint), max_torque_<label> (N m, per joint).  Shared:
+    cycles_per_tick (the first run's that has one, else None), trajectory, ticks, tick (s),
+    and error_ratio_pd_to_computed_torque when both of those runs are present."""
+    results = tuple(results)
+    labels = [r.label for r in results]
+    if not results or len(set(labels)) != len(labels):
+        raise ApaccError(f"loop report needs runs with distinct labels, got {labels}")
+    cycles = next((r.cycles_per_tick for r in results if r.cycles_per_tick is not None), None)
+    report: dict = {
+        "cycles_per_tick": cycles,
+        "trajectory": results[0].trajectory,
+        "ticks": int(results[0].time.size),
+        "tick": results[0].tick,
+    }
+    for r in results:
+        report[f"max_error_{r.label}"] = r.max_error
+        report[f"max_error_per_joint_{r.label}"] = r.max_error_per_joint.tolist()
+        report[f"rms_error_{r.label}"] = r.rms_error_per_joint.tolist()
+        report[f"max_torque_{r.label}"] = r.max_torque_per_joint.tolist()
+    by_label = {r.label: r for r in results}
+    if "pd" in by_label and "computed_torque" in by_label:
+        report["error_ratio_pd_to_computed_torque"] = (
+            by_label["pd"].max_error / by_label["computed_torque"].max_error
+        )
+    return report
+
+
+def format_loop_table(results) -> str:
+    """A text table of max and RMS tracking error per joint (rad) for each run."""
+    results = tuple(results)
+    joints = results[0].q_desired.shape[1]
+    head = f"{'controller':<18} {'':>4}" + "".join(f"{f'joint {i + 1}':>11}" for i in range(joints))
+    lines = [head + f"{'all':>11}"]
+    for r in results:
+        for name, per_joint, overall in (
+            ("max", r.max_error_per_joint, r.max_error),
+            ("rms", r.rms_error_per_joint, float(np.sqrt(np.mean(r.error**2)))),
+        ):
+            cells = "".join(f"{x:>11.3e}" for x in per_joint)
+            lines.append(f"{r.label:<18} {name:>4}{cells}{overall:>11.3e}")
+    return "\n".join(lines) + "\n"
+
+
+def _torque(value, robot: Robot, tick: int) -> np.ndarray:
+    tau = np.asarray(value, dtype=np.float64)
+    if tau.shape != (robot.n,) or not np.all(np.isfinite(tau)):
+        raise ApaccError(
+            f"controller returned {value!r} at tick {tick}; expected {robot.n} finite torques"
+        )
+    return tau

@@ -1,0 +1,86 @@
+"""The simulated arm: forward dynamics integrated by fixed-step RK4 under a zero-order-held
+torque, sampled by ideal encoders (docs/servo.md, "Plant").
+
+The torque the servo outputs at a tick is held by the amplifiers until the next one (a
+zero-order hold); over each hold interval the arm's state (q, qd) is advanced by
+`apacc.dynamics.rk4_step` (D(q) qdd = tau - b(q, qd), from the Newton-Euler Eqs. 3-9) in equal
+steps no longer than `step`.  The encoders and tachometers are ideal: `sample()` returns the
+exact state.  An optional `torque_limit` saturates the amplifiers.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from apacc.dynamics import Robot, kinetic_energy, potential_energy, rk4_step
+from apacc.errors import ApaccError
+
+DEFAULT_STEP = 0.25e-3
+
+
+class Plant:
+    """State (q, qd) of `robot` at time `time`, advanced by `hold(tau, duration)`."""
+
+    def __init__(
+        self,
+        robot: Robot,
+        q,
+        qd,
+        step: float = DEFAULT_STEP,
+        torque_limit=None,
+        gravity=None,
+    ):
+        if not step > 0:
+            raise ApaccError(f"plant: integration step must be > 0, got {step}")
+        self.robot = robot
+        self.step = float(step)
+        self.gravity = gravity
+        self.q = _joint_vector(robot, q, "q")
+        self.qd = _joint_vector(robot, qd, "qd")
+        self.torque_limit = None
+        if torque_limit is not None:
+            limit = np.broadcast_to(np.asarray(torque_limit, dtype=np.float64), (robot.n,))
+            if not np.all(limit > 0):
+                raise ApaccError("plant: torque limits must be > 0")
+            self.torque_limit = limit.copy()
+        self.time = 0.0
+
+    def sample(self) -> tuple[np.ndarray, np.ndarray]:
+        """What the encoders (q) and tachometers (qd) read now: copies of the state."""
+        return self.q.copy(), self.qd.copy()
+
+    def applied(self, tau) -> np.ndarray:
+        """The torque the amplifiers deliver for a commanded `tau` (saturated if limited)."""
+        tau = _joint_vector(self.robot, tau, "tau")
+        if self.torque_limit is None:
+            return tau
+        return np.clip(tau, -self.torque_limit, self.torque_limit)
+
+    def hold(self, tau, duration: float) -> None:
+        """Advance `duration` seconds with the applied torque of `tau` held constant."""
+        if duration <= 0:
+            return
+        tau = self.applied(tau)
+        steps = max(1, math.ceil(duration / self.step - 1e-9))
+        dt = duration / steps
+        q, qd = self.q, self.qd
+        for _ in range(steps):
+            q, qd = rk4_step(self.robot, q, qd, tau, dt, self.gravity)
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
+            raise ApaccError(f"plant: the arm's state is no longer finite at t = {self.time:.6g} s")
+        self.q, self.qd = q, qd
+        self.time += duration
+
+    def energy(self) -> float:
+        """Kinetic plus potential energy (J), zero potential at the base origin."""
+        kinetic = kinetic_energy(self.robot, self.q, self.qd)
+        return float(kinetic + potential_energy(self.robot, self.q, self.gravity))
+
+
+def _joint_vector(robot: Robot, value, name: str) -> np.ndarray:
+    vector = np.array(value, dtype=np.float64)
+    if vector.shape != (robot.n,) or not np.all(np.isfinite(vector)):
+        raise ApaccError(f"plant: {name} must be {robot.n} finite numbers, got {value!r}")
+    return vector
