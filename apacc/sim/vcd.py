@@ -1,0 +1,87 @@
+"""`--vcd FILE`: a Value Change Dump of the run (docs/simulator.md, "VCD").
+
+Signals (module `apac`): pc, lc, ib_depth, ob_depth, the flags (flag_pos, flag_neg,
+flag_zero), what the cycle was (active, stall, refresh), and one occupancy bit per pipeline
+position of each unit (au_xfer, au_s1, ..., mu_wb).  One time step is one M-cycle,
+`cycle_ns` nanoseconds.  The file is written at the end of the run, also after a fault (it
+then ends at the faulting cycle), with `apacc.fileio.write_atomic`.
+"""
+
+from __future__ import annotations
+
+from apacc import __version__, arith
+from apacc.fileio import write_atomic
+from apacc.machine import Machine
+from apacc.sim.stages import occupancy, stage_names
+
+
+class VcdWriter:
+    def __init__(self, machine: Machine, target):
+        self.machine = machine
+        self.target = target
+        m = machine
+        self.signals = [("pc", m.pc_bits), ("lc", m.lc_bits),
+                        ("ib_depth", m.ib_depth.bit_length()),
+                        ("ob_depth", m.ob_depth.bit_length()),
+                        ("flag_pos", 1), ("flag_neg", 1), ("flag_zero", 1),
+                        ("active", 1), ("stall", 1), ("refresh", 1)]
+        for unit in ("AU", "MU"):
+            self.signals += [(f"{unit.lower()}_{name}", 1) for name in stage_names(m, unit)]
+        self.codes = {name: _code(i) for i, (name, _) in enumerate(self.signals)}
+        self.width = dict(self.signals)
+        self.last: dict[str, int] = {}
+        self.lines = self._header()
+        self.end_cycle = 0
+
+    def _header(self) -> list[str]:
+        ns = self.machine.cycle_ns
+        unit = "1ns" if float(ns).is_integer() else "1ps"
+        self.scale = int(ns) if unit == "1ns" else round(ns * 1000)
+        out = [f"$version apacc {__version__} $end", f"$timescale {unit} $end",
+               "$scope module apac $end"]
+        out += [f"$var wire {w} {self.codes[n]} {n} $end" for n, w in self.signals]
+        out += ["$upscope $end", "$enddefinitions $end"]
+        return out
+
+    def __call__(self, record) -> None:
+        st = record.state
+        pos, neg, zero = arith.flags(st.flags_word)
+        values = {"pc": record.pc, "lc": st.lc, "ib_depth": len(st.ib),
+                  "ob_depth": len(st.ob), "flag_pos": pos, "flag_neg": neg,
+                  "flag_zero": zero, "active": record.kind in ("type1", "type2"),
+                  "stall": record.kind == "stall", "refresh": record.kind == "refresh"}
+        for unit in ("AU", "MU"):
+            names = stage_names(self.machine, unit)
+            for name, op in zip(names, occupancy(record, unit), strict=True):
+                values[f"{unit.lower()}_{name}"] = op is not None
+        changes = []
+        for name, value in values.items():
+            value = int(value)
+            if self.last.get(name) != value:
+                self.last[name] = value
+                code = self.codes[name]
+                changes.append(f"{value}{code}" if self.width[name] == 1
+                               else f"b{value:b} {code}")
+        if changes:
+            self.lines.append(f"#{record.cycle * self.scale}")
+            self.lines.extend(changes)
+        self.end_cycle = record.cycle + 1
+
+    def close(self) -> None:
+        self.lines.append(f"#{self.end_cycle * self.scale}")
+        text = "\n".join(self.lines) + "\n"
+        if hasattr(self.target, "write"):
+            self.target.write(text)
+        else:
+            write_atomic(self.target, text)
+
+
+def _code(i: int) -> str:
+    """Short VCD identifier from the printable characters '!' .. '~'."""
+    chars = [chr(c) for c in range(33, 127)]
+    out = ""
+    while True:
+        out = chars[i % len(chars)] + out
+        i = i // len(chars) - 1
+        if i < 0:
+            return out
