@@ -18,7 +18,6 @@ from apacc.backend.image import Image
 from apacc.errors import ScheduleError
 from apacc.frontend import compile_source
 from apacc.frontend.diagnostics import Diagnostics
-from apacc.ir.graph import op_counts
 from apacc.ir.passes import DEFAULT_PIPELINE, run_pipeline
 from apacc.machine import APAC, Machine
 from apacc.sched import schedule as schedule_graph
@@ -71,8 +70,7 @@ class Compiled:
 def optimise(text: str, filename: str, options: Options):
     """Source text -> (lowered graph, optimised graph, per-pass stats, diagnostics, hash)."""
     lowered = compile_source(text, filename, defines=dict(options.defines), fold=options.fold)
-    graph, pass_stats = run_pipeline(lowered.graph.copy(), options.machine, options.pipeline)
-    pass_stats = [("lower", op_counts(lowered.graph)), *pass_stats]
+    graph, pass_stats = run_pipeline(lowered.graph, options.machine, options.pipeline)
     return lowered.graph, graph, pass_stats, lowered.diagnostics, lowered.source_hash
 
 

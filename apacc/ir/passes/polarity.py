@@ -1,0 +1,270 @@
+"""Choosing which sign each value is computed in (docs/ir.md, "negation").
+
+Every add and mul v may compute p_v * value(v) with p_v = +1 or -1; a reader then wants
+its operand in some sign, and whenever the sign it wants is not the one computed, the
+operand's negation must exist: one neg (one MU multiply), shared by every reader that
+wants it, except for a constant, whose negation is just another constant.  A mul whose
+sign comes out wrong may take the flip on either operand.  The cost of an assignment is
+the number of values whose negation must exist.  `backward` chooses signs from the
+outputs back to the inputs, `improve` then descends by flips (of one p_v, of a value and
+the readers whose sign follows it, of the operand a mul flips) while the cost drops, in
+node order, so the result is deterministic; `solve_exact` asks CP-SAT for the optimum.
+`materialise` builds the graph of a choice.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+
+import networkx as nx
+
+from apacc.ir import graph as ir
+from apacc.ir.passes.rewrite import Rewriter, is_const, remove_dead
+from apacc.ir.passes.terms import strip_negs
+
+
+class Polarity:
+    """The sign problem of a graph g: for each reader, its operands (negs stripped, with
+    the sign of the edge), the current choice, and how many readers want each value's
+    negation."""
+
+    def __init__(self, g: nx.DiGraph) -> None:
+        self.g = g
+        self.nodes = [n for n in ir.topological(g) if ir.op(g, n) != "neg"]
+        self.kind = {n: ir.op(g, n) for n in self.nodes}
+        self.constant = {n for n in self.nodes if self.kind[n] == "const"}
+        self.flip = {n: 0 for n in self.nodes if self.kind[n] in ("add", "mul")}
+        self.operands = {n: [strip_negs(g, a) for a in ir.args(g, n)] for n in self.nodes}
+        self.readers: dict[int, list[int]] = defaultdict(list)
+        for n in self.nodes:
+            for a, _ in self.operands[n]:
+                if n not in self.readers[a]:
+                    self.readers[a].append(n)
+        self.choice = {n: self._default_choice(n) for n in self.nodes if self.kind[n] == "mul"}
+        self.wants: dict[int, int] = defaultdict(int)  # value -> readers wanting -value
+        self.recount()
+
+    def recount(self) -> None:
+        self.wants.clear()
+        for n in self.nodes:
+            self._count(n, +1)
+
+    def _default_choice(self, n: int) -> int:
+        """A mul takes a wrong sign on its constant operand, if it has one (free)."""
+        (a, _), (b, _) = self.operands[n]
+        return 1 if b in self.constant and a not in self.constant else 0
+
+    def _slots(self, n: int) -> list[int]:
+        """The operand positions whose value reader n wants negated under the choice."""
+        kind = self.kind[n]
+        ops = self.operands[n]
+        flip = self.flip
+        if kind == "add":
+            pn = flip[n]
+            return [i for i, (a, s) in enumerate(ops) if pn ^ flip.get(a, 0) ^ (s < 0)]
+        if kind == "output":
+            return [i for i, (a, s) in enumerate(ops) if flip.get(a, 0) ^ (s < 0)]
+        if kind == "mul":
+            t = flip[n]
+            for a, s in ops:
+                t ^= flip.get(a, 0) ^ (s < 0)
+            return [self.choice[n]] if t else []
+        return []
+
+    def _count(self, n: int, step: int) -> None:
+        for i in self._slots(n):
+            self.wants[self.operands[n][i][0]] += step
+
+    def cost(self) -> int:
+        """How many values (constants aside) some reader wants negated."""
+        return sum(1 for a, k in self.wants.items() if k > 0 and a not in self.constant)
+
+    def _attempt(self, nodes: list[int], change) -> bool:
+        """Apply change() (it flips something of `nodes`); keep it if the cost drops,
+        else undo it.  Only the readers of `nodes` and they themselves change slots."""
+        touched = list(dict.fromkeys(r for n in nodes for r in (n, *self.readers.get(n, []))))
+        watch = {a for r in touched for a, _ in self.operands[r]} | set(nodes)
+
+        def local_cost() -> int:
+            return sum(1 for a in watch if self.wants[a] > 0 and a not in self.constant)
+
+        def apply() -> None:
+            for r in touched:
+                self._count(r, -1)
+            change()
+            for r in touched:
+                self._count(r, +1)
+
+        before = local_cost()
+        apply()
+        if local_cost() < before:
+            return True
+        apply()  # every change is its own inverse
+        return False
+
+    def _flip_all(self, nodes: list[int]):
+        def change() -> None:
+            for n in nodes:
+                self.flip[n] ^= 1
+        return change
+
+    def _swap_choice(self, n: int):
+        def change() -> None:
+            self.choice[n] ^= 1
+        return change
+
+    def _region(self, v: int) -> list[int]:
+        """v and the readers whose sign follows it for free: a mul reading a flipped node
+        flips too, and so does an add all of whose non-constant operands flipped."""
+        region = [v]
+        inside = {v}
+        for n in region:
+            for u in self.readers.get(n, []):
+                if u in inside or u not in self.flip:
+                    continue
+                ops = [a for a, _ in self.operands[u] if a not in self.constant]
+                if self.kind[u] == "mul" or all(a in inside for a in ops):
+                    inside.add(u)
+                    region.append(u)
+        return region
+
+    def backward(self, first: bool = True) -> None:
+        """Choose signs from the outputs back: each value takes the sign most of its
+        readers want (an add reader its own sign times the edge's, an output the edge's,
+        a mul reader whatever keeps its sign right given its other operand, once that is
+        chosen: in the `first` sweep, only if it comes later in topological order)."""
+        decided = set()
+        for v in reversed(self.nodes):
+            decided.add(v)
+            if v not in self.flip:
+                continue
+            wish = [0, 0]
+            for u in self.readers.get(v, []):
+                kind = self.kind[u]
+                ops = self.operands[u]
+                if kind in ("add", "output"):
+                    pu = self.flip[u] if kind == "add" else 0
+                    wish[pu ^ 1] += sum(1 for a, s in ops if a == v and s < 0)
+                    wish[pu] += sum(1 for a, s in ops if a == v and s > 0)
+                elif kind == "mul":
+                    (a, sa), (b, sb) = ops
+                    other = b if a == v else a
+                    if a == b or other in self.constant or (first and other not in decided):
+                        continue
+                    wish[self.flip[u] ^ self.flip.get(other, 0) ^ (sa < 0) ^ (sb < 0)] += 1
+            self.flip[v] = 1 if wish[1] > wish[0] else 0
+        self.recount()
+
+    def improve(self, rounds: int = 20) -> None:
+        """Local descent: in node order, flip one value, or it with the region whose sign
+        follows it, or which operand a mul flips, whenever that lowers the cost."""
+        for _ in range(rounds):
+            changed = False
+            for n in self.nodes:
+                if n in self.flip:
+                    changed |= (self._attempt([n], self._flip_all([n]))
+                                or self._attempt(region := self._region(n),
+                                                 self._flip_all(region)))
+                if n in self.choice:
+                    changed |= self._attempt([n], self._swap_choice(n))
+            if not changed:
+                return
+
+    def materialise(self) -> nx.DiGraph:
+        """The graph computing the same outputs with the chosen signs."""
+        g = self.g
+        h = ir.new_graph()
+        h.graph.update({k: v for k, v in g.graph.items() if k != "next_id"})
+        rw = Rewriter(h)
+        new: dict[int, int] = {}
+        negated: dict[int, int] = {}
+
+        def signed(a: int, want_negative: bool) -> int:
+            if not want_negative:
+                return new[a]
+            if is_const(h, new[a]):
+                return rw.negated_const(new[a])
+            if a not in negated:
+                negated[a] = rw.neg(new[a], g.nodes[a]["span"])
+            return negated[a]
+
+        for n in self.nodes:
+            d = g.nodes[n]
+            kind = d["op"]
+            if kind == "input":
+                new[n] = ir.add_node(h, "input", name=d["name"], span=d["span"])
+            elif kind == "const":
+                new[n] = rw.const(d["value"], opaque=d["opaque"], name=d["name"], span=d["span"])
+            else:
+                flipped = self._slots(n)
+                args = [signed(a, i in flipped) for i, (a, _) in enumerate(self.operands[n])]
+                if kind == "output":
+                    ir.add_node(h, "output", args, name=d["name"], span=d["span"])
+                else:
+                    new[n] = rw.make(kind, args, d["span"])
+        remove_dead(h)
+        return h
+
+    def solve_exact(self, time_limit: float, seed: int = 0) -> bool:
+        """Improve the choice with CP-SAT: booleans p_v and need_a, for every add slot
+        need_a >= p_v xor p_a xor s (linearised), for every output slot
+        need_a >= p_a xor s, for every mul p_v + p_a + p_b + s = 2k + t and
+        need_a + need_b >= t (constants need nothing), minimising the sum of need_a.  The
+        current choice is the hint, so the result is never worse.  One worker, a fixed
+        seed and a deterministic time limit make it reproducible.  Returns whether the
+        cost dropped."""
+        from ortools.sat.python import cp_model
+
+        g = self.g
+        model = cp_model.CpModel()
+        p = {n: model.NewBoolVar(f"p{n}") for n in self.flip}
+        need = {n: model.NewBoolVar(f"need{n}") for n in self.nodes
+                if ir.op(g, n) in ("add", "mul", "input")}
+
+        def sign(n: int):
+            return p.get(n, 0)
+
+        for v in self.nodes:
+            kind = ir.op(g, v)
+            ops = self.operands[v]
+            if kind in ("add", "output"):
+                pv = sign(v) if kind == "add" else 0
+                for a, s in ops:
+                    if a not in need:
+                        continue
+                    if s > 0:
+                        model.Add(need[a] >= pv - sign(a))
+                        model.Add(need[a] >= sign(a) - pv)
+                    else:
+                        model.Add(need[a] >= 1 - pv - sign(a))
+                        model.Add(need[a] >= pv + sign(a) - 1)
+            elif kind == "mul" and all(a in need for a, _ in ops):
+                t = model.NewBoolVar(f"t{v}")
+                k = model.NewIntVar(0, 2, f"k{v}")
+                parity = sum(1 for _, s in ops if s < 0) % 2
+                model.Add(sign(v) + sum(sign(a) for a, _ in ops) + parity == 2 * k + t)
+                model.Add(sum(need[a] for a, _ in ops) >= t)
+        model.Minimize(sum(need.values()))
+        for n, var in p.items():
+            model.AddHint(var, self.flip[n])
+        solver = cp_model.CpSolver()
+        solver.parameters.num_workers = 1
+        solver.parameters.random_seed = seed
+        solver.parameters.max_deterministic_time = time_limit
+        status = solver.Solve(model)
+        if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+            return False
+        before = self.cost()
+        old_flip, old_choice = dict(self.flip), dict(self.choice)
+        for n, var in p.items():
+            self.flip[n] = solver.Value(var)
+        for n in self.choice:
+            for i, (a, _) in enumerate(self.operands[n]):
+                if a in need and solver.Value(need[a]):
+                    self.choice[n] = i
+        self.recount()
+        if self.cost() < before:
+            return True
+        self.flip, self.choice = old_flip, old_choice
+        self.recount()
+        return False

@@ -1,0 +1,69 @@
+"""Reassociation of constant factors (docs/ir.md, "reassociate")."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import partial
+from typing import ClassVar
+
+import networkx as nx
+
+from apacc.ir import graph as ir
+from apacc.ir.passes.rewrite import Rewriter, is_const, pays, remove_dead, replace_if, use_count
+from apacc.ir.passes.terms import product_factors
+
+
+def is_product_root(g: nx.DiGraph, n: int) -> bool:
+    """A mul that is not an exclusive operand of another mul (through negs)."""
+    if ir.op(g, n) != "mul":
+        return False
+    while use_count(g, n) == 1:
+        (n,) = g.successors(n)
+        if ir.op(g, n) == "mul":
+            return False
+        if ir.op(g, n) != "neg":
+            return True
+    return True
+
+
+def build_product(rw: Rewriter, coef: float, factors: list[int], span) -> int:
+    """coef * product(factors): constant factors first (sorted by id, so equal products of
+    parameters are one node), then the others by id, then the coefficient; a coefficient
+    of -1 is a neg, of 0 the const 0."""
+    g = rw.g
+    if coef == 0.0:
+        return rw.const(0.0, span=span)
+    atoms = sorted(factors, key=lambda n: (not is_const(g, n), n))
+    if not atoms:
+        return rw.const(coef, span=span)
+    prod = rw.chain("mul", atoms, span)
+    if coef == -1.0:
+        return rw.neg(prod, span)
+    if coef != 1.0:
+        prod = rw.mul(prod, rw.const(coef, span=span), span)
+    return prod
+
+
+@dataclass(frozen=True)
+class ReassociateConstants:
+    """c1*(c2*x) -> (c1*c2)*x: every product, seen through its exclusive muls (and through
+    shared x*c when that pays), gets one constant coefficient, the float64 product of its
+    non-opaque constants and signs; opaque factors are grouped first so equal parameter
+    products are shared.  A rewrite is kept only if it does not add operations."""
+
+    name: ClassVar[str] = "reassociate"
+
+    def apply(self, g: nx.DiGraph, machine) -> nx.DiGraph:
+        rw = Rewriter(g)
+        for n in ir.topological(g):
+            if n not in g or not is_product_root(g, n):
+                continue
+            span = g.nodes[n]["span"]
+            for through_scaled in (False, True):
+                coef, factors = product_factors(g, n, through_scaled)
+                build = partial(build_product, coef=coef, factors=factors, span=span)
+                accept = (lambda d: d <= (0, 0)) if not through_scaled else pays
+                if replace_if(g, rw, n, build, accept)[0]:
+                    break
+        remove_dead(g)
+        return g

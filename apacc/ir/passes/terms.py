@@ -1,0 +1,110 @@
+"""Sums and products seen through their exclusive operands (docs/ir.md, "Terms").
+
+A node is *exclusive* to its reader when that reader is its only use: rewriting the
+reader may then rebuild the node freely, since nothing else sees it.  `sum_leaves`
+flattens a sum through exclusive adds (and negations, which only flip a sign) into
+signed leaves; `product_factors` flattens a product through exclusive muls into a
+float64 coefficient (the product of its non-opaque constants and signs) and the list of
+its other factors.  Passes that rebuild a flattened sum or product stay correct for any
+real numbers: only + and * are reassociated and commuted, constants are multiplied or
+added in float64.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import networkx as nx
+
+from apacc.ir import graph as ir
+from apacc.ir.passes.rewrite import known, use_count
+
+
+@dataclass(frozen=True)
+class Leaf:
+    """One signed operand of a flattened sum; `exclusive` when every node between it and
+    the sum's root (the leaf included) has that path as its only use."""
+
+    node: int
+    sign: int
+    exclusive: bool
+
+
+def strip_negs(g: nx.DiGraph, n: int, sign: int = 1) -> tuple[int, int]:
+    """(x, s) with n = s * x and x not a neg."""
+    while ir.op(g, n) == "neg":
+        n, sign = ir.args(g, n)[0], -sign
+    return n, sign
+
+
+def is_interior_add(g: nx.DiGraph, n: int) -> bool:
+    """True when the add n is flattened into the sum of its only reader."""
+    if ir.op(g, n) != "add" or use_count(g, n) != 1:
+        return False
+    (u,) = g.successors(n)
+    while ir.op(g, u) == "neg":
+        if use_count(g, u) != 1:
+            return False
+        (u,) = g.successors(u)
+    return ir.op(g, u) == "add"
+
+
+def sum_leaves(g: nx.DiGraph, root: int) -> list[Leaf]:
+    """The signed leaves of the sum rooted at add `root`, left to right."""
+    leaves: list[Leaf] = []
+
+    def walk(n: int, sign: int) -> None:
+        for a in ir.args(g, n):
+            x, s = strip_negs(g, a, sign)
+            path_exclusive = use_count(g, a) == 1 and all(
+                use_count(g, k) == 1 for k in _neg_chain(g, a))
+            if ir.op(g, x) == "add" and path_exclusive:
+                walk(x, s)
+            else:
+                leaves.append(Leaf(x, s, path_exclusive))
+
+    walk(root, 1)
+    return leaves
+
+
+def _neg_chain(g: nx.DiGraph, n: int) -> list[int]:
+    """n and the nodes under it reached through negs, down to the first non-neg."""
+    chain = [n]
+    while ir.op(g, n) == "neg":
+        n = ir.args(g, n)[0]
+        chain.append(n)
+    return chain
+
+
+def product_factors(g: nx.DiGraph, n: int, through_scaled: bool,
+                    dissolve: frozenset[int] = frozenset()) -> tuple[float, list[int]]:
+    """(coefficient, factors) with n = coefficient * product(factors), flattening n itself
+    and, below it, exclusive muls, the muls in `dissolve` and every neg; with
+    `through_scaled`, also shared muls by a non-opaque constant and shared products of
+    inputs and constants (x*0.5, c[i]*cos(alpha[i]) read elsewhere too)."""
+    coef = 1.0
+    factors: list[int] = []
+
+    def walk(m: int, top: bool) -> None:
+        nonlocal coef
+        m, s = strip_negs(g, m)
+        coef *= s
+        v = known(g, m)
+        if v is not None:
+            coef *= v
+            return
+        if ir.op(g, m) == "mul" and (top or use_count(g, m) == 1 or m in dissolve or (
+                through_scaled and (_primitive(g, m) or any(
+                    known(g, a) is not None for a in ir.args(g, m))))):
+            for a in ir.args(g, m):
+                walk(a, False)
+            return
+        factors.append(m)
+
+    walk(n, True)
+    return coef, factors
+
+
+def _primitive(g: nx.DiGraph, m: int) -> bool:
+    """A product of inputs and constants only (such as c[i]*cos(alpha[i]) or x*0.5)."""
+    return all(ir.op(g, strip_negs(g, a)[0]) in ("input", "const") for a in ir.args(g, m))

@@ -1,0 +1,4 @@
+input q
+const q = 2
+output y
+y = q

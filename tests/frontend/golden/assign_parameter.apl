@@ -1,0 +1,6 @@
+def f(x):
+    x = 2
+    return x
+input q
+output y
+y = f(q)

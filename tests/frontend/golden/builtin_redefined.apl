@@ -1,0 +1,5 @@
+const z = 1
+def cross(a, b) = a
+input q
+output y
+y = q

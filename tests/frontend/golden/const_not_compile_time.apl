@@ -1,0 +1,4 @@
+input q
+const k = 2*q
+output y
+y = k

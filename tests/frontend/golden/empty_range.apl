@@ -1,0 +1,3 @@
+input q[6..1]
+output y
+y = 0

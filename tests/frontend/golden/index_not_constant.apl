@@ -1,0 +1,3 @@
+input q[1..6], k
+output y
+y = q[k]

@@ -1,0 +1,3 @@
+input q[1..6]
+output y
+y = q[1.5]

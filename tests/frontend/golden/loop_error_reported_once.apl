@@ -1,0 +1,4 @@
+input q[1..6]
+output tau[1..6]
+for i in 1..6:
+    tau[i] = vec3(q[i], 0, 0)

@@ -1,0 +1,5 @@
+input q
+output y
+x = q
+x[1] = q
+y = x

@@ -1,0 +1,4 @@
+def f(x) = 2*f(x)
+input q
+output y
+y = f(q)

@@ -1,0 +1,7 @@
+def f(x):
+    return x
+    y = x
+input q
+output y
+return q
+y = f(q)

@@ -1,0 +1,4 @@
+input q
+output y
+y = q $ 2
+x = q^2

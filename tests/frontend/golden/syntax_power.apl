@@ -1,0 +1,3 @@
+input q
+output y
+y = q**2

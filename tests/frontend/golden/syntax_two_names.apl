@@ -1,0 +1,3 @@
+input q
+output y
+let y = q

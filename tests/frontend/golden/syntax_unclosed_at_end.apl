@@ -1,0 +1,3 @@
+input q
+output y
+y = vec3(q, q,

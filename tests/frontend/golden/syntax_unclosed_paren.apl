@@ -1,0 +1,4 @@
+input q
+output y
+y = (q + 1
+z = q

@@ -1,0 +1,3 @@
+input qd[1..6]
+output y
+y = qdd[1]*2
