@@ -24,6 +24,7 @@ import networkx as nx
 import numpy as np
 
 from apacc import arith
+from apacc.errors import ApaccError
 from apacc.ir import graph as ir
 from apacc.ir.evaluate import evaluate_apac, evaluate_float64
 from apacc.sim import simulate_batch
@@ -147,8 +148,13 @@ def compare(name, sim_words, apac_words, reference, tol, magnitude) -> OutputChe
 
 def verify_program(compiled, samples: int = 1000, seed: int = 0) -> Verification:
     """Run `compiled` (an `apacc.compiler.Compiled`) on `samples` random set points."""
+    if getattr(compiled, "blocks", None) is not None:
+        raise ApaccError(f"{compiled.filename}: apacc verify checks single-block programs; "
+                         "this one has state or runtime blocks (docs/blocks.md: compare "
+                         "apacc.ir.blocks.evaluate_blocks with the simulator)")
     image = compiled.image
-    inputs = sample_inputs(image.inputs, samples, seed)
+    names = [compiled.lowered.nodes[n]["name"] for n in ir.inputs(compiled.lowered)]
+    inputs = sample_inputs(names, samples, seed)
     words = np.stack([arith.words(inputs[n]) for n in image.inputs], axis=1) if image.inputs \
         else np.zeros((samples, 0), dtype=np.uint32)
     sim = simulate_batch(image, words, machine=compiled.options.machine)

@@ -49,7 +49,9 @@ def test_optimised_example_meets_the_targets(compiled):
     counts = ir.op_counts(final)
     assert counts == stats[-1][1]
     assert counts["neg_ops"] == 0
-    assert counts["inputs"] == ir.op_counts(graph)["inputs"]
+    unread = {"c[1]", "s[1]"}  # A_1 only ever meets z (tau[1] = n_1 . A_1' z): not needed
+    assert {graph.nodes[n]["name"] for n in ir.inputs(graph)} - unread == {
+        final.nodes[n]["name"] for n in ir.inputs(final)}
     if fold:
         assert counts["mul_ops"] <= 450
     else:

@@ -198,15 +198,26 @@ def test_balance_shortens_chains_without_changing_counts():
     assert after == APAC.mu_latency + 2 * lat  # (x0 + x1) ready early, products pair up
 
 
-def test_dce_keeps_unread_inputs():
+def _dce_example() -> Builder:
     b = Builder()
     x, y = b.inp("x0"), b.inp("x1")
     b.mul(x, y)
     b.const(3.0)
+    b.inp("x2")
     b.out("y0", b.add(x, x))
-    out = run("dce", b.g)
-    assert [out.nodes[n]["name"] for n in ir.inputs(out)] == ["x0", "x1"]
-    assert out.number_of_nodes() == 4
+    return b
+
+
+def test_dce_drops_dead_ops_and_unread_inputs():
+    out = run("dce", _dce_example().g)
+    assert [out.nodes[n]["name"] for n in ir.inputs(out)] == ["x0"]
+    assert out.number_of_nodes() == 3
+
+
+def test_dce_keeps_unread_inputs_when_asked():
+    out = run_pipeline(_dce_example().g, APAC, ("dce",), {"dce": {"keep_inputs": True}})[0]
+    assert [out.nodes[n]["name"] for n in ir.inputs(out)] == ["x0", "x1", "x2"]
+    assert out.number_of_nodes() == 5
 
 
 def test_lower_neg_keeps_the_machine_words():
