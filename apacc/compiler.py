@@ -16,7 +16,7 @@ from apacc import __version__
 from apacc.backend.emit import emit_program
 from apacc.backend.image import Image
 from apacc.errors import ScheduleError
-from apacc.frontend import compile_source
+from apacc.frontend import compile_source, needs_blocks
 from apacc.frontend.diagnostics import Diagnostics
 from apacc.ir.passes import DEFAULT_PIPELINE, run_pipeline
 from apacc.machine import APAC, Machine
@@ -65,6 +65,10 @@ class Compiled:
     diagnostics: Diagnostics
     options: Options
     stats: dict = field(default_factory=dict)
+    blocks: object = None
+    """For a block program (state, runtime blocks, on-chip sin/cos): the
+    `apacc.block_compiler.CompiledBlocks` of every block; the fields above then describe the
+    main block (docs/blocks.md).  None for a single-block program."""
 
 
 def optimise(text: str, filename: str, options: Options):
@@ -77,6 +81,10 @@ def optimise(text: str, filename: str, options: Options):
 def compile_text(text: str, filename: str = "<source>", options: Options = Options(),
                  log: io.TextIOBase | None = None) -> Compiled:
     """Compile one source file to a verified, loadable program image."""
+    if needs_blocks(text, filename):
+        from apacc.block_compiler import compile_block_text
+
+        return compile_block_text(text, filename, options, log)
     lowered, graph, pass_stats, diagnostics, source_hash = optimise(text, filename, options)
     sched = schedule_graph(graph, options.machine, scheduler=options.scheduler,
                            registers=options.registers, time_limit=options.time_limit, log=log)

@@ -72,6 +72,7 @@ def run(args: argparse.Namespace) -> int:
     from apacc.backend.container import pack
     from apacc.backend.listing import format_listing
     from apacc.compiler import compile_text, optimise
+    from apacc.frontend import needs_blocks
     from apacc.ir.passes import describe_passes
 
     if args.passes:
@@ -82,6 +83,13 @@ def run(args: argparse.Namespace) -> int:
     text = Path(args.source).read_text()
     options = options_from(args)
     if args.emit in IR_VIEWS and not (args.output or args.asm or args.stats or args.stats_json):
+        if needs_blocks(text, args.source):
+            from apacc.block_compiler import optimise_text
+
+            lowered, optimised, _, diagnostics, _ = optimise_text(text, args.source, options)
+            print_warnings(diagnostics)
+            print(block_view(args.emit, lowered, optimised), end="")
+            return 0
         lowered, graph, _, diagnostics, _ = optimise(text, args.source, options)
         print_warnings(diagnostics)
         print(IR_VIEWS[args.emit](lowered, graph), end="")
@@ -100,6 +108,8 @@ def run(args: argparse.Namespace) -> int:
         write_atomic(path, data)
     if args.emit == "asm":
         print(listing, end="")
+    elif args.emit and compiled.blocks is not None:
+        print(block_view(args.emit, compiled.blocks.lowered, compiled.blocks.optimised), end="")
     elif args.emit:
         print(IR_VIEWS[args.emit](compiled.lowered, compiled.graph), end="")
     if args.stats:
@@ -115,6 +125,14 @@ def _dump(which: str, dot: bool = False):
         return dump_dot(g) if dot else dump_text(g)
 
     return view
+
+
+def block_view(which: str, lowered, optimised) -> str:
+    """An IR view of a block program (docs/blocks.md): every block's graph, optimised (cuts
+    for on-chip sin/cos still in place) or as lowered."""
+    from apacc.ir.blocks import dump_program
+
+    return dump_program(lowered if which == "lowered-ir" else optimised, dot=which == "dot")
 
 
 IR_VIEWS = {"ir": _dump("optimised"), "dot": _dump("optimised", dot=True),

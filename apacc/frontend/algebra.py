@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from typing import Protocol
 
 from apacc.frontend import consteval
-from apacc.frontend.consteval import Known, literal, reciprocal
+from apacc.frontend.consteval import Known, reciprocal, structural
 
 SCALAR, VEC3, MAT3 = "scalar", "vec3", "mat3"
 TYPES = (SCALAR, VEC3, MAT3)
@@ -161,13 +161,13 @@ def mat3(*args: Value) -> Value:
 def diag(*args: Value) -> Value:
     _expect("diag", args, (SCALAR,) * 3)
     (a,), (b,), (c,) = (v.items for v in args)
-    return Value(MAT3, (a, literal(0.0), literal(0.0), literal(0.0), b, literal(0.0),
-                        literal(0.0), literal(0.0), c))
+    zero = structural(0.0)
+    return Value(MAT3, (a, zero, zero, zero, b, zero, zero, zero, c))
 
 
 def unit_z() -> Value:
     """The unit vector z = (0, 0, 1), the joint axis of every frame."""
-    return Value(VEC3, (literal(0.0), literal(0.0), literal(1.0)))
+    return Value(VEC3, (structural(0.0), structural(0.0), structural(1.0)))
 
 
 def _expect(func: str, args: tuple[Value, ...], types: tuple[str, ...]) -> None:

@@ -38,6 +38,7 @@ class Known:
     text: str
     prec: int = pretty.POSTFIX
     named: bool = False
+    structural: bool = False  # a 0 or 1 a constructor supplies (diag's off-diagonal, z)
 
 
 def literal(value: float, text: str | None = None) -> Known:
@@ -45,6 +46,13 @@ def literal(value: float, text: str | None = None) -> Known:
     value = float(value)
     text = pretty.number(value) if text is None else text
     return Known(value, text, pretty.UNARY if text.startswith("-") else pretty.POSTFIX)
+
+
+def structural(value: float) -> Known:
+    """A 0 or 1 that a constructor supplies, not the source: the off-diagonal zeros of
+    `diag(...)`, the components of `z`.  A const declared with one keeps it ordinary, so
+    `--no-fold` hides the parameters, not the shape of a diagonal inertia."""
+    return Known(float(value), pretty.number(value), pretty.POSTFIX, False, True)
 
 
 def named(value: float, name: str) -> Known:

@@ -26,7 +26,10 @@ from apacc.frontend.consteval import Known
 from apacc.frontend.defines import Defines
 from apacc.frontend.diagnostics import Diagnostics
 from apacc.frontend.semantics import Elaborator
+from apacc.ir import onchip
+from apacc.ir.blocks import SETPOINT, TICK, Block, BlockProgram
 from apacc.ir.graph import Span, add_node, new_graph
+from apacc.machine import APAC, Machine
 
 
 class IREmitter:
@@ -39,6 +42,8 @@ class IREmitter:
         self.label = ""
         self.pos = ast.NOWHERE
         self.consts: dict[int, tuple[Known, int]] = {}
+        self.cuts: dict[tuple[int, int], str] = {}  # (id(graph), argument node) -> cut name
+        self.halves: dict[tuple[int, str, str], int] = {}
 
     def statement(self, label: str, pos: ast.Pos) -> None:
         self.label = label
@@ -80,10 +85,47 @@ class IREmitter:
     def neg(self, a: int) -> int:
         return add_node(self.graph, "neg", (a,), span=self._span())
 
+    def sincos(self, a: int, half: str) -> int:
+        """cos ("c") or sin ("s") of node a on the chip: one cut per argument node
+        (apacc/ir/onchip.py), each half an input node made once."""
+        key = (id(self.graph), a)
+        cut = self.cuts.get(key)
+        if cut is None:
+            cut = onchip.cut_name(sum(k[0] == key[0] for k in self.cuts))
+            self.cuts[key] = cut
+            add_node(self.graph, "output", (a,), name=cut, span=self._span())
+        node = self.halves.get((key[0], cut, half))
+        if node is None:
+            node = add_node(self.graph, "input", name=onchip.half_name(cut, half),
+                            span=self._span())
+            self.halves[(key[0], cut, half)] = node
+        return node
+
     def output(self, name: str, item: Known | int, pos: ast.Pos, label: str) -> None:
         self.statement(label, pos)
         node = self.const(item) if isinstance(item, Known) else item
         add_node(self.graph, "output", (node,), name=name, span=self._span())
+
+
+def lower_blocks(program: ast.Program, diags: Diagnostics, *,
+                 defines: Mapping[str, float] | None = None, fold: bool = True,
+                 machine: Machine = APAC) -> BlockProgram | None:
+    """The block program of a program with runtime blocks (apacc/frontend/runtime.py), or
+    of a plain program (one set-point block, no state); None when `diags` has an error."""
+    from apacc.frontend.runtime import BlockEmitter, RuntimeElaborator, has_runtime_blocks
+
+    if not has_runtime_blocks(program):
+        graph = lower(program, diags, defines=defines, fold=fold)
+        return None if diags.errors else BlockProgram((), (Block(SETPOINT, graph),))
+    emitter = BlockEmitter(diags.file, fold)
+    walk = RuntimeElaborator(diags, emitter, Defines.parse(defines), machine)
+    walk.run(program)
+    if diags.errors:
+        return None
+    blocks = [Block(SETPOINT, emitter.graphs.get(SETPOINT, new_graph()))]
+    if TICK in emitter.graphs:
+        blocks.append(Block(TICK, emitter.graphs[TICK], walk.repeat))
+    return BlockProgram(tuple(walk.states), tuple(blocks))
 
 
 def lower(program: ast.Program, diags: Diagnostics, *,

@@ -45,9 +45,11 @@ MAX_STEPS = 50_000
 MAX_INLINE_DEPTH = 64
 
 COMPILE_TIME = ("sin", "cos", "sqrt")
+ON_CHIP = {"chip_sin": "s", "chip_cos": "c"}
+"""sin and cos of run-time values by the chip's op sequence (apacc/ir/onchip.py)."""
 ALGEBRA = {"transpose": 1, "cross": 2, "dot": 2, "vec3": 3, "mat3": 9, "diag": 3}
 BUILTIN_VALUES = ("pi", "z")
-BUILTINS = (*COMPILE_TIME, *ALGEBRA, *BUILTIN_VALUES)
+BUILTINS = (*COMPILE_TIME, *ON_CHIP, *ALGEBRA, *BUILTIN_VALUES)
 
 
 class Quiet(Exception):
@@ -268,7 +270,8 @@ class Elaborator:
     def named_value(name: str, v: Value) -> Value:
         """A const's value as Knowns named after it (`rbar[2].x`)."""
         return Value(v.type, tuple(
-            consteval.named(item.value, algebra.component_name(name, v.type, j))
+            item if item.structural
+            else consteval.named(item.value, algebra.component_name(name, v.type, j))
             for j, item in enumerate(v.items)))
 
     def input_decl(self, s: ast.InputDecl, scope: Scope) -> None:
@@ -414,6 +417,7 @@ class Elaborator:
             "param": "parameters are read-only",
             "loop": "the loop variable counts by itself",
             "function": "",
+            "state": f"update a state with {shown} := ... inside a runtime block",
         }
         if sym.kind in hints:
             self.error(s.pos, f"cannot assign to {KIND[sym.kind]} {shown}", hint=hints[sym.kind])
@@ -602,6 +606,8 @@ class Elaborator:
                     f"the APAC only adds and multiplies: supply {e.func} of a run-time value "
                     "as an input (the host's table look-up, like c[i] and s[i])")
             return algebra.scalar(consteval.call(e.func, x.items[0]))
+        if e.func in ON_CHIP:
+            return self.on_chip(e, scope)
         if e.func in ALGEBRA:
             self._arity(e, e.func, ALGEBRA[e.func])
             args = self.values(scope, *e.args)
@@ -612,6 +618,18 @@ class Elaborator:
         self.error(e.pos, f"undefined function '{e.func}'",
                    hint=nearest(e.func, functions + list(COMPILE_TIME) + list(ALGEBRA)))
         raise Quiet
+
+    def on_chip(self, e: ast.Call, scope: Scope) -> Value:
+        """chip_sin(x), chip_cos(x): exact at compile time for a known x, else the chip's
+        op sequence (a cut the passes cannot see through, apacc/ir/onchip.py)."""
+        self._arity(e, e.func, 1)
+        (x,) = self.values(scope, *e.args)
+        if x.type != SCALAR:
+            raise TypeMismatch(f"{e.func} takes a scalar, not a {x.type}")
+        item = x.items[0]
+        if isinstance(item, Known):
+            return algebra.scalar(consteval.call(e.func.removeprefix("chip_"), item))
+        return algebra.scalar(self.emit.sincos(item, ON_CHIP[e.func]))
 
     def _arity(self, e: ast.Call, name: str, n: int, hint: str = "") -> None:
         if len(e.args) != n:

@@ -24,7 +24,8 @@ POISON = Poison()
 
 @dataclass(eq=False)
 class Symbol:
-    """A declared name.  kind: const, input, output, local, family, param, loop, function.
+    """A declared name.  kind: const, input, output, local, family, param, loop, function,
+    state.
     A family has `range` (lo, hi) and `elements`; anything else has `value`.  `where` maps
     each assigned element (None for a non-family) to its statement, `used` the elements
     read."""
@@ -108,7 +109,7 @@ class Scope:
 
 KIND = {"const": "const", "input": "input", "output": "output", "local": "local",
         "family": "family", "param": "parameter", "loop": "loop variable",
-        "function": "function"}
+        "function": "function", "state": "state"}
 
 
 def a_kind(kind: str) -> str:

@@ -18,18 +18,23 @@ DEFAULT_SCHEDULER = "list"
 class Bounds:
     """Lower bounds on the loop-body length (docs/scheduling.md, "Lower bounds").
 
-    resource      -- type-2 words (one per IB read and per OB write, at least one for the
-                     branch) plus the larger of the AU and MU op counts
+    resource      -- type-2 words (one per IB read and per OB write, less the pairs that
+                     can share a word, at least one for the branch) plus the larger of the
+                     AU and MU op counts
     critical_path -- longest latency-weighted path from an IB read to an OB write, plus
                      the branch word
+    head_tail     -- over every head a and tail b: a + b + the words needed by the nodes
+                     that cannot issue before cycle a and need more than b cycles after
+                     their issue (0 when not computed)
     """
 
     resource: int
     critical_path: int
+    head_tail: int = 0
 
     @property
     def value(self) -> int:
-        return max(self.resource, self.critical_path)
+        return max(self.resource, self.critical_path, self.head_tail)
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,7 @@ import numpy as np
 from apacc import arith
 from apacc.errors import ArithmeticOverflow
 from apacc.machine import Machine
-from apacc.sim.blockgen import BlockInfo, Signature, generate
+from apacc.sim.blockgen import BlockInfo, Signature, Slot, generate
 from apacc.sim.host import Host
 from apacc.sim.program import Program
 from apacc.sim.reference import HALT, ReferenceEngine
@@ -79,6 +79,18 @@ def word_of(value) -> int | None:
     return value.word
 
 
+def words_of(registers: list) -> list:
+    """`word_of` of every register value, vectorised for the usual (float or None) ones."""
+    plain = [v if type(v) is float else 0.0 for v in registers]
+    out = np.asarray(plain, dtype=np.float64).astype(np.float32).view(np.uint32).tolist()
+    for i, v in enumerate(registers):
+        if type(v) is not float:
+            out[i] = word_of(v)
+        elif v == 0.0:
+            out[i] = 0  # every zero is the word 0, -0.0 included
+    return out
+
+
 _CACHE: OrderedDict = OrderedDict()
 _CACHE_SIZE = 512
 
@@ -118,7 +130,8 @@ class FastEngine:
         self.blocks: dict[tuple[int, Signature], object] = {}
         self.boundaries: list[Boundary] = []
         self.sent = 0  # the host's words in the IB or consumed, at the handover
-        self.received: list[int] = []  # the words the host took from OB, at the handover
+        self.received: list[int] = []  # the words the host took from OB since the (re)start
+        self.ob_base = 0  # OB words written before the (re)start (`resume`)
         period = machine.refresh_period
         amax = _NO_LIMIT if max_cycles is None else (
             max_cycles - max_cycles // period if refresh else max_cycles)
@@ -134,6 +147,56 @@ class FastEngine:
         """Run blocks from reset until one hands over; the state at that cycle."""
         empty = ((None,) * self.machine.au_write_offset, (None,) * self.machine.mu_write_offset)
         fn, args = self.block(0, empty), ()
+        try:
+            while True:
+                fn, args = fn(*args)
+        except Handover as h:
+            return h.state
+
+    def extend(self, words: list[int]) -> None:
+        """The host has more words to send: append them to its stream (a closed-loop
+        session, apacc/sim/session.py)."""
+        self.stream.extend(words)
+        self.ns["_S"].extend(stream_values(words))
+        self.ns["n"] = len(self.stream)
+
+    def resume(self, state: MachineState, position: int,
+               registers_unchanged: bool = False) -> MachineState:
+        """Run blocks from `state` until one hands over; the state at that cycle.
+
+        `state` is a state at the start of an active cycle that this machine reached under
+        the default host with no stall cycles (so refresh is still a function of the
+        active-cycle count), with the OB drained; `position` is the stream index of the
+        IB's head word.  The registers, delay lines, LC, PCS and counters are taken from
+        it (`registers_unchanged`: `state` is this engine's last handover and nothing has
+        written a register since, so its register values are still those of the RF);
+        `received` then holds the OB words written from here on."""
+        ns = self.ns
+        active = state.counters.active
+        if state.counters.stall or state.ob or state.halted or \
+                state.cycle != self._cycle_of(active):
+            raise ValueError("the fast engine resumes only a running, stall-free state "
+                             "with the OB drained")
+        if not registers_unchanged:
+            ns["_R"] = [None if w is None else value_of(w) for w in state.rf]
+        ns["pos"] = position
+        ns["F"] = value_of(state.flags_word)
+        ns["A"] = active
+        ns["NAU"], ns["NMU"] = state.counters.au_issues, state.counters.mu_issues
+        ns["NT1"] = state.counters.type1
+        ns["T1F"] = -1 if state.first_issue is None else self._active_of(state.first_issue)
+        ns["T1L"] = -1 if state.last_issue is None else self._active_of(state.last_issue)
+        ns["LC"] = state.lc
+        ns["STACK"] = list(state.pcs[:-1])
+        ns["_out"] = []
+        ns["NB"] = self.n_out - state.ob_writes % self.n_out if self.n_out else -1
+        self.ob_base = state.ob_writes
+        self.boundaries = state.boundaries
+        signature = tuple(tuple(None if op is None else Slot(op.dest, op.pc) for op in line)
+                          for line in (state.au_line, state.mu_line))
+        values = [value_of(op.result) for line in (state.au_line, state.mu_line)
+                  for op in line if op is not None]
+        fn, args = self.block(state.pc, signature), tuple(values)
         try:
             while True:
                 fn, args = fn(*args)
@@ -168,6 +231,12 @@ class FastEngine:
             return active
         return active + active // (self.machine.refresh_period - 1)
 
+    def _active_of(self, cycle: int) -> int:
+        """The active-cycle count of M-cycle `cycle` (not a refresh cycle; no stalls)."""
+        if not self.refresh:
+            return cycle
+        return cycle - cycle // self.machine.refresh_period
+
     def _boundary(self, active: int, au: int, mu: int) -> None:
         c = self._cycle_of(active)
         self.boundaries.append(Boundary(c + 1, c - active, 0, au, mu))
@@ -184,7 +253,7 @@ class FastEngine:
         ns, m = self.ns, self.machine
         active = ns["A"] + i
         st = MachineState.reset(m)
-        st.rf = [word_of(v) for v in ns["_R"]]
+        st.rf = words_of(ns["_R"])
         for unit, line, vars_, dests, entry, prefix in (
                 ("AU", st.au_line, info.au_vars, info.au_dests, info.entry[0], "ia"),
                 ("MU", st.mu_line, info.mu_vars, info.mu_dests, info.entry[1], "im")):
@@ -216,7 +285,7 @@ class FastEngine:
             last = ns["A"] + issuing[-1]
         if first >= 0:
             st.first_issue, st.last_issue = self._cycle_of(first), self._cycle_of(last)
-        st.ob_writes = len(ns["_out"])
+        st.ob_writes = self.ob_base + len(ns["_out"])
         st.boundaries = self.boundaries
         st.halted = halted
         self.sent = sent

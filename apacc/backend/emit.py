@@ -1,0 +1,100 @@
+"""A verified schedule -> program words (docs/scheduling.md, "From schedule to words").
+
+The program is a prologue and a loop body (docs/isa.md, "Word formats"):
+
+- prologue: one type-2 word `rK = ib` per constant, in `Schedule.constants` order; the
+  init stream holds the constants' float32 words (`arith.words`) in the same order;
+- body, from address P = number of constants: cycle t is a type-1 word when an add or a
+  multiply issues in it (`rD = rA + rB | rD = rA * rB`), else a type-2 word with the IB
+  read and OB write of that cycle; the last word also carries `goto P`.
+
+The I/O map lists the inputs in IB-read order and the outputs in OB-write order.  Beside
+the image comes one annotation per PM word naming what the word does in source terms:
+the source line (from the node's span) of each add and multiply, the names read and
+written, and the constant loaded.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+
+import networkx as nx
+
+from apacc.arith import words
+from apacc.backend.encoding import AluOp, Seq, Type1, Type2, encode
+from apacc.backend.image import Image
+from apacc.ir import graph as ir
+from apacc.machine import APAC, Machine
+from apacc.sched.schedule import Schedule
+
+
+def emit_program(g: nx.DiGraph, schedule: Schedule, machine: Machine = APAC,
+                 metadata: dict | None = None) -> tuple[Image, list[str]]:
+    """The image of `schedule` (registers assigned) and one annotation per PM word."""
+    holders = [*schedule.constants, *(n for n in schedule.cycle if ir.op(g, n) != "output")]
+    if any(n not in schedule.register for n in holders):
+        raise ValueError("emit_program needs a schedule with registers assigned")
+    reg = schedule.register
+    pm, notes = [], []
+    for c in schedule.constants:
+        pm.append(encode(Type2(ib=reg[c])))
+        notes.append(f"constant {_constant_name(g, c)}")
+    start = len(pm)
+    at: dict[int, dict[str, int]] = defaultdict(dict)
+    for n, t in schedule.cycle.items():
+        at[t][ir.op(g, n)] = n
+    for t in range(schedule.length):
+        word = at.get(t, {})
+        branch = t == schedule.length - 1
+        if "add" in word or "mul" in word:
+            ins = Type1(au=_alu(g, word.get("add"), reg), mu=_alu(g, word.get("mul"), reg))
+        else:
+            ins = Type2(ib=reg[word["input"]] if "input" in word else None,
+                        ob=reg[ir.args(g, word["output"])[0]] if "output" in word else None,
+                        seq=Seq.JUMP if branch else Seq.NEXT, target=start if branch else 0)
+        pm.append(encode(ins))
+        notes.append(_annotate(g, word, branch))
+    order = sorted(schedule.cycle, key=lambda n: (schedule.cycle[n], n))
+    image = Image(
+        pm=tuple(pm),
+        init=tuple(int(w) for c in schedule.constants for w in words(g.nodes[c]["value"])),
+        inputs=tuple(g.nodes[n]["name"] for n in order if ir.op(g, n) == "input"),
+        outputs=tuple(g.nodes[n]["name"] for n in order if ir.op(g, n) == "output"),
+        metadata=dict(metadata or {}),
+    )
+    return image, notes
+
+
+def _alu(g: nx.DiGraph, n: int | None, reg) -> AluOp | None:
+    if n is None:
+        return None
+    a, b = ir.args(g, n)
+    return AluOp(reg[a], reg[b], reg[n])
+
+
+def _constant_name(g: nx.DiGraph, c: int) -> str:
+    d = g.nodes[c]
+    value = f"{d['value']:.9g}"
+    return f"{d['name']} = {value}" if d["name"] else value
+
+
+def _source(g: nx.DiGraph, n: int) -> str:
+    span = g.nodes[n]["span"]
+    if span is None:
+        return f"{ir.op(g, n)} node {n}"
+    where = f"{span.file}:{span.line}"
+    return f"{where} {span.label}" if span.label else where
+
+
+def _annotate(g: nx.DiGraph, word: dict[str, int], branch: bool) -> str:
+    parts: list[str] = []
+    for kind in ("add", "mul"):
+        if kind in word and _source(g, word[kind]) not in parts:
+            parts.append(_source(g, word[kind]))
+    if "input" in word:
+        parts.append(f"read {g.nodes[word['input']]['name']}")
+    if "output" in word:
+        parts.append(f"write {g.nodes[word['output']]['name']}")
+    if branch:
+        parts.append("next set point")
+    return "; ".join(parts)

@@ -1,0 +1,272 @@
+"""Scheduling a block program: every block by the existing schedulers, state and constants
+in registers fixed for the whole program (docs/blocks.md, "Scheduling blocks").
+
+1. **Pinned registers** (`Pool`): r0.. hold the constants of every block, one register per
+   distinct float32 word (the constant 0 included when a state update may need a copy),
+   then one register per state.  The prologue loads each constant and each state's initial
+   value from the init stream; a hold (written by the set-point block before the tick block
+   reads it) is not loaded.
+2. **A scheduling graph per block** (`scheduling_graph`): the block's graph with its on-chip
+   cuts spliced (apacc/ir/onchip.py), each state read turned into an opaque const node
+   named "state:x" (a register readable in every cycle, as constants are), each state
+   update removed and recorded.  The block is scheduled by `list_schedule` or
+   `cpsat_schedule` with the registers the pool leaves, so the budget is global:
+   pinned registers + the largest block's temporaries.
+3. **Updates** land in their state registers (apacc/sched/updates.py): the producing op
+   written there directly when that is safe, else issued again later when nothing else
+   reads it, else a copy `v + 0`.
+4. **Registers** (`allocate`): pinned nodes take their pool register, the update writers
+   their state's; every other value is coloured by the left-edge algorithm from the first
+   register after the pool (the interval rule of apacc/sched/regalloc.py).  Every write
+   lands inside its block, so no temporary lives across a block boundary.
+5. `apacc.sched.verify_blocks.verify_program` checks the result independently.
+"""
+
+from __future__ import annotations
+
+import heapq
+from dataclasses import dataclass, field, replace
+from typing import TextIO
+
+import networkx as nx
+
+from apacc import arith
+from apacc.errors import ApaccError, ScheduleError
+from apacc.ir import graph as ir
+from apacc.ir import onchip
+from apacc.ir.blocks import Block, BlockProgram, StateVar, is_state, state_name, state_of
+from apacc.machine import APAC, Machine
+from apacc.sched.list_sched import list_schedule
+from apacc.sched.regalloc import live_intervals
+from apacc.sched.schedule import SCHEDULERS, Schedule
+from apacc.sched.updates import land_updates
+
+
+@dataclass(frozen=True)
+class Pinned:
+    """One pinned register: a constant word or a state.  `load` is the init-stream word the
+    prologue reads into it, None for a hold."""
+
+    register: int
+    what: str  # "constant" | "state"
+    name: str  # the constant's source name ("" for a literal); the state's name
+    load: int | None
+
+
+@dataclass(frozen=True)
+class Pool:
+    """The pinned registers, r0 .. r(len - 1): constants by word, then states."""
+
+    entries: tuple[Pinned, ...]
+
+    @property
+    def size(self) -> int:
+        return len(self.entries)
+
+    def constant(self, word: int) -> int:
+        return self._constants()[word]
+
+    def state(self, name: str) -> int:
+        return self._states()[name]
+
+    def _constants(self) -> dict[int, int]:
+        return {p.load: p.register for p in self.entries if p.what == "constant"}
+
+    def _states(self) -> dict[str, int]:
+        return {p.name: p.register for p in self.entries if p.what == "state"}
+
+    @property
+    def loads(self) -> tuple[Pinned, ...]:
+        """The prologue, in order: every entry with a word to load."""
+        return tuple(p for p in self.entries if p.load is not None)
+
+
+@dataclass(frozen=True)
+class BlockSchedule:
+    """One scheduled block.
+
+    graph    -- its scheduling graph: state reads as opaque consts "state:x", no state
+                outputs, copy adds included
+    schedule -- cycles and registers of every node of `graph` (`Schedule` of
+                apacc/sched/schedule.py; `length` is the block's words)
+    repeat   -- runs per set point
+    updates  -- state -> the node of `graph` holding its new value (the update's value)
+    writers  -- state -> the node whose write lands in its register (the value, or a copy)
+    moved    -- states whose producing op was issued again later (apacc/sched/updates.py)
+    """
+
+    name: str
+    graph: nx.DiGraph
+    schedule: Schedule
+    repeat: int
+    updates: dict[str, int] = field(default_factory=dict)
+    writers: dict[str, int] = field(default_factory=dict)
+    moved: tuple[str, ...] = ()
+
+    @property
+    def copies(self) -> int:
+        return sum(1 for x in self.writers if self.writers[x] != self.updates[x])
+
+
+@dataclass(frozen=True)
+class ProgramSchedule:
+    """A scheduled block program: the pool, the blocks, the states and the budget."""
+
+    states: tuple[StateVar, ...]
+    pool: Pool
+    blocks: tuple[BlockSchedule, ...]
+    budget: int
+
+    @property
+    def temporaries(self) -> int:
+        """The most registers one block uses beyond the pool."""
+        return max((len({r for n, r in b.schedule.register.items()
+                         if r >= self.pool.size}) for b in self.blocks), default=0)
+
+    @property
+    def registers_used(self) -> int:
+        return self.pool.size + self.temporaries
+
+
+def schedule_program(program: BlockProgram, machine: Machine = APAC, scheduler: str = "list",
+                     registers: int | None = None, time_limit: float = 60.0,
+                     log: TextIO | None = None) -> ProgramSchedule:
+    """A verified schedule of every block of `program` (passes already run; cuts are
+    spliced here), registers assigned; `ScheduleError` when the budget or the PM cannot
+    be met."""
+    from apacc.sched.verify_blocks import verify_program
+
+    if scheduler not in SCHEDULERS:
+        raise ApaccError(f"unknown scheduler {scheduler!r} (known: {', '.join(SCHEDULERS)})")
+    budget = machine.registers if registers is None else registers
+    graphs = [scheduling_graph(b, program.states) for b in program.blocks]
+    pool = make_pool(graphs, program)
+    if pool.size > budget:
+        raise ScheduleError(f"register budget {budget} cannot be met: the program pins "
+                            f"{pool.size} registers (constants and states)")
+    blocks = tuple(_schedule_block(b, g, updates, pool, machine, scheduler, budget,
+                                   time_limit, log)
+                   for b, (g, updates) in zip(program.blocks, graphs, strict=True))
+    result = ProgramSchedule(program.states, pool, blocks, budget)
+    verify_program(result, machine)
+    return result
+
+
+def scheduling_graph(block: Block, states: tuple[StateVar, ...]
+                     ) -> tuple[nx.DiGraph, dict[str, int]]:
+    """(the block's scheduling graph, state -> the node its update reads) -- see step 2 of
+    the module docstring.  An update that writes the state's own old value is dropped."""
+    init = {s.name: s.init for s in states}
+    g = onchip.splice(block.graph)
+    updates: dict[str, int] = {}
+    for n in ir.outputs(g):
+        name = g.nodes[n]["name"]
+        if is_state(name):
+            (v,) = ir.args(g, n)
+            updates[state_of(name)] = v
+            g.remove_node(n)
+    for x, v in list(updates.items()):
+        if g.nodes[v]["name"] == state_name(x) and g.nodes[v]["op"] == "input":
+            del updates[x]  # x := x
+    for n in ir.inputs(g):
+        name = g.nodes[n]["name"]
+        if not is_state(name):
+            continue
+        if not g.out_degree(n) and n not in updates.values():
+            g.remove_node(n)
+            continue
+        value = init[state_of(name)]
+        g.nodes[n].update(op="const", value=0.0 if value is None else float(value),
+                          opaque=True)
+    ir.check(g)
+    return g, updates
+
+
+def _word(value: float) -> int:
+    return int(arith.words(value)[0])
+
+
+def make_pool(graphs: list[tuple[nx.DiGraph, dict[str, int]]], program: BlockProgram) -> Pool:
+    """Constants of every block by word in order of first appearance (the zero a copy
+    needs last among them, if any update exists and no block has it), then the states."""
+    entries: list[Pinned] = []
+    words: set[int] = set()
+
+    def constant(word: int, name: str) -> None:
+        if word not in words:
+            words.add(word)
+            entries.append(Pinned(len(entries), "constant", name, word))
+
+    for g, _ in graphs:
+        for c in ir.constants(g):
+            d = g.nodes[c]
+            if not is_state(d["name"]):
+                constant(_word(d["value"]), d["name"] or "")
+    if any(updates for _, updates in graphs):
+        constant(_word(0.0), "")
+    for s in program.states:
+        load = None if s.init is None else _word(s.init)
+        entries.append(Pinned(len(entries), "state", s.name, load))
+    return Pool(tuple(entries))
+
+
+def _schedule_block(block: Block, g: nx.DiGraph, updates: dict[str, int], pool: Pool,
+                    machine: Machine, scheduler: str, budget: int, time_limit: float,
+                    log: TextIO | None) -> BlockSchedule:
+    consts = ir.constants(g)
+    share = budget - pool.size + len(consts)  # the scheduler's budget: its consts + values
+    try:
+        if scheduler == "cpsat":
+            from apacc.sched.cpsat import cpsat_schedule  # OR-Tools loads only when asked for
+
+            found = cpsat_schedule(g, machine, share, time_limit=time_limit, log=log)
+        else:
+            found = list_schedule(g, machine, share)
+    except ScheduleError as e:
+        raise ScheduleError(f"{block.name} block: {e}") from None
+    proxies = {state_of(g.nodes[c]["name"]): c for c in consts if is_state(g.nodes[c]["name"])}
+    zero = _zero_node(g) if updates else None
+    placed = land_updates(g, dict(found.cycle), found.length, updates, proxies, zero, machine)
+    sched = replace(found, length=placed.length, cycle=placed.cycle,
+                    constants=tuple(ir.constants(g)))
+    register = allocate(g, sched, pool, placed.writer, machine, budget, block.name)
+    return BlockSchedule(block.name, g, replace(sched, register=register), block.repeat,
+                         dict(updates), placed.writer, placed.moved)
+
+
+def _zero_node(g: nx.DiGraph) -> int:
+    """A const 0.0 node for copies: an existing one, or a new one."""
+    for c in ir.constants(g):
+        d = g.nodes[c]
+        if not is_state(d["name"]) and _word(d["value"]) == _word(0.0):
+            return c
+    return ir.add_node(g, "const", value=0.0)
+
+
+def allocate(g: nx.DiGraph, sched: Schedule, pool: Pool, writers: dict[str, int],
+             machine: Machine, budget: int, block: str) -> dict[int, int]:
+    """Registers of every const and value node of a block (see step 4)."""
+    register: dict[int, int] = {}
+    for c in ir.constants(g):
+        d = g.nodes[c]
+        register[c] = (pool.state(state_of(d["name"])) if is_state(d["name"])
+                       else pool.constant(_word(d["value"])))
+    for x, n in writers.items():
+        register[n] = pool.state(x)
+    intervals = {n: span for n, span in live_intervals(g, sched, machine).items()
+                 if n not in register}
+    free = list(range(pool.size, budget))
+    busy: list[tuple[int, int]] = []
+    for n in sorted(intervals, key=lambda n: (intervals[n], n)):
+        start, end = intervals[n]
+        while busy and busy[0][0] <= start:
+            heapq.heappush(free, heapq.heappop(busy)[1])
+        if not free:
+            raise ScheduleError(
+                f"register budget {budget} cannot be met: in cycle {start + 1} of the "
+                f"{block} block, {len(busy) + 1} values are live beside {pool.size} "
+                "pinned registers (constants and states)")
+        r = heapq.heappop(free)
+        register[n] = r
+        heapq.heappush(busy, (end, r))
+    return register

@@ -1,0 +1,215 @@
+"""Scheduling the loop body with OR-Tools CP-SAT (docs/scheduling.md, "CP-SAT model").
+
+The list schedule is the upper bound, the solver's hint and the fallback; the lower bound
+of `bounds.lower_bounds` bounds the makespan from below, and when the list schedule
+already meets it the solver does not run.  Each `_add_*` method adds one constraint
+family, written as an equation in docs/scheduling.md under the same name.  Registers are
+modelled as a cumulative over live intervals; concrete registers are assigned afterwards
+(`apacc.sched.regalloc`).
+
+Reproducibility: CP-SAT's own multi-threaded search depends on thread timing, so each of
+the `workers` searches is a single-threaded CP-SAT run of its own seed (`seed`,
+`seed + 1`, ...), and the runs go side by side on threads: every search follows the same
+path on every run.  Where it stops is another matter: `time_limit` bounds both the
+wall-clock time and CP-SAT's deterministic time of each search.  A search that ends by
+proving optimality, by its deterministic limit, or without improving on the list schedule
+gives the same schedule every time; one cut short by the wall clock (the log says so) may
+stop at a different point of its path on a busier machine.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, replace
+from typing import TextIO
+
+import networkx as nx
+from ortools.sat.python import cp_model
+
+from apacc.ir import graph as ir
+from apacc.machine import APAC, Machine
+from apacc.sched.bounds import earliest_cycles, heights, latency, write_offset
+from apacc.sched.list_sched import list_schedule
+from apacc.sched.schedule import Schedule
+
+
+def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None = None,
+                   time_limit: float = 60.0, workers: int = 2, seed: int = 0,
+                   hint: Schedule | None = None, log: TextIO | None = None) -> Schedule:
+    """The shortest loop-body schedule CP-SAT finds within `time_limit`, never longer than
+    the list schedule (or `hint`, when given: a valid schedule for the same budget).
+
+    `workers` independent single-threaded searches run side by side with seeds `seed`,
+    `seed + 1`, ...; the shortest result wins (the lowest seed among equals), and the
+    best bound any of them proves is kept (reproducibility: see the module docstring)."""
+    if workers < 1:
+        raise ValueError(f"workers must be at least 1, got {workers}")
+    budget = machine.registers if registers is None else registers
+    start = hint if hint is not None else list_schedule(g, machine, budget)
+    start = replace(start, register={})
+    if start.length <= start.bounds.value:
+        return replace(start, scheduler="cpsat", status="optimal",
+                       best_bound=start.bounds.value)
+    model = _Model(g, machine, budget, start)
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        searches = list(pool.map(lambda k: _search(model, seed + k, time_limit, log, k),
+                                 range(workers)))
+    proven = max([start.bounds.value] + [s.bound for s in searches])
+    found = [s for s in searches if s.length is not None and s.length < start.length]
+    if not found:
+        status = "optimal" if proven >= start.length else "list"
+        return replace(start, scheduler="cpsat", status=status,
+                       best_bound=min(proven, start.length))
+    best = min(found, key=lambda s: s.length)
+    return replace(start, length=best.length, cycle=best.cycle, scheduler="cpsat",
+                   status="optimal" if proven >= best.length else "feasible",
+                   best_bound=min(proven, best.length))
+
+
+@dataclass(frozen=True)
+class _Search:
+    """What one CP-SAT search found: its best length and cycles (None if it found no
+    solution) and the lower bound it proved."""
+
+    length: int | None
+    cycle: dict[int, int] | None
+    bound: int
+
+
+def _search(model: _Model, seed: int, time_limit: float, log: TextIO | None,
+            worker: int) -> _Search:
+    solver = cp_model.CpSolver()
+    solver.parameters.num_workers = 1
+    solver.parameters.random_seed = seed
+    solver.parameters.max_deterministic_time = time_limit
+    solver.parameters.max_time_in_seconds = time_limit
+    solver.parameters.infer_all_diffs = False
+    status = solver.solve(model.model, _Progress(model, worker, log))
+    if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+        return _Search(None, None, 0)
+    length = int(solver.value(model.length))
+    if (log is not None and status != cp_model.OPTIMAL
+            and solver.response_proto.deterministic_time < time_limit):
+        print(f"cpsat: worker {worker} stopped by the wall clock after {time_limit:g} s",
+              file=log, flush=True)
+    bound = length if status == cp_model.OPTIMAL else _ceil(solver.best_objective_bound)
+    return _Search(length, {n: int(solver.value(s)) for n, s in model.start.items()}, bound)
+
+
+def _ceil(x: float) -> int:
+    return math.ceil(x - 1e-6)
+
+
+class _Model:
+    """The CP-SAT model of one graph: issue cycle `start[n]` per node, `length`."""
+
+    def __init__(self, g: nx.DiGraph, machine: Machine, budget: int, upper: Schedule):
+        self.g, self.m = g, machine
+        self.model = cp_model.CpModel()
+        self.kind = {n: ir.op(g, n) for n in upper.cycle}
+        self.height = heights(g, machine)
+        est = earliest_cycles(g, machine)
+        self.horizon = horizon = upper.length
+        self.lower_bound = upper.bounds.value
+        self.intervals: dict[tuple[int, int], cp_model.IntervalVar] = {}
+        self.length = self.model.new_int_var(upper.bounds.value, horizon, "length")
+        self.start = {n: self.model.new_int_var(est[n], horizon - self.height[n], f"s{n}")
+                      for n in sorted(self.kind)}
+        self._add_precedences()
+        self._add_makespan()
+        self._add_unit_capacity()
+        self._add_word_types()
+        self._add_input_bus()
+        self._add_register_pressure(budget - len(upper.constants))
+        self.model.minimize(self.length)
+        for n, s in self.start.items():
+            self.model.add_hint(s, upper.cycle[n])
+        self.model.add_hint(self.length, upper.length)
+
+    def of(self, *kinds: str) -> list[int]:
+        return [n for n in sorted(self.kind) if self.kind[n] in kinds]
+
+    def unit(self, n: int, offset: int = 0) -> cp_model.IntervalVar:
+        """The one-cycle interval [start[n] + offset, start[n] + offset + 1)."""
+        if (n, offset) not in self.intervals:
+            self.intervals[n, offset] = self.model.new_fixed_size_interval_var(
+                self.start[n] + offset, 1, f"i{n}+{offset}")
+        return self.intervals[n, offset]
+
+    def _add_precedences(self) -> None:
+        """(P) s_v >= s_u + latency(u) for every operand u of v that is not a constant."""
+        for v in self.start:
+            for a in sorted(set(ir.args(self.g, v))):
+                if a in self.start:
+                    lat = latency(self.kind[a], self.m)
+                    self.model.add(self.start[v] >= self.start[a] + lat)
+
+    def _add_makespan(self) -> None:
+        """(M) L >= s_n + h_n for every node."""
+        for n, s in self.start.items():
+            self.model.add(self.length >= s + self.height[n])
+
+    def _add_unit_capacity(self) -> None:
+        """(U) NoOverlap of the one-cycle intervals of the adds, of the muls, of the IB
+        reads and of the OB writes."""
+        for kind in ("add", "mul", "input", "output"):
+            self.model.add_no_overlap([self.unit(n) for n in self.of(kind)])
+
+    def _add_word_types(self) -> None:
+        """(W) Cumulative, capacity 2, of the adds and muls (demand 1) with the IB reads
+        (demand 2); the same with the OB writes."""
+        ops = self.of("add", "mul")
+        for transfer in ("input", "output"):
+            moves = self.of(transfer)
+            if ops and moves:
+                self.model.add_cumulative([self.unit(n) for n in ops + moves],
+                                          [1] * len(ops) + [2] * len(moves), 2)
+
+    def _add_input_bus(self) -> None:
+        """(B) Cumulative, capacity rf_writes_per_cycle, of the one-cycle write intervals
+        [s_n + offset_n, s_n + offset_n + 1) of every value."""
+        values = self.of("input", "add", "mul")
+        writes = [self.unit(n, write_offset(self.kind[n], self.m)) for n in values]
+        if len(writes) > self.m.rf_writes_per_cycle:
+            self.model.add_cumulative(writes, [1] * len(writes), self.m.rf_writes_per_cycle)
+
+    def _add_register_pressure(self, capacity: int) -> None:
+        """(R) Cumulative, capacity budget - constants, of the live intervals [w_n, e_n):
+        w_n = s_n + offset_n, e_n = max of the readers' s (w_n + 1 if none).  Left out
+        when there are no more values than registers."""
+        values = self.of("input", "add", "mul")
+        if len(values) <= capacity:
+            return
+        live = []
+        for n in values:
+            written = self.start[n] + write_offset(self.kind[n], self.m)
+            readers = ir.users(self.g, n)
+            end = self.model.new_int_var(0, self.horizon + 1, f"e{n}")
+            if readers:
+                self.model.add_max_equality(end, [self.start[u] for u in readers])
+            else:
+                self.model.add(end == written + 1)
+            size = self.model.new_int_var(1, self.horizon + 1, f"l{n}")
+            live.append(self.model.new_interval_var(written, size, end, f"live{n}"))
+        self.model.add_cumulative(live, [1] * len(live), capacity)
+
+
+class _Progress(cp_model.CpSolverSolutionCallback):
+    """Prints objective, bound and gap on each improving solution of one search."""
+
+    def __init__(self, model: _Model, worker: int, log: TextIO | None):
+        super().__init__()
+        self.model, self.worker, self.log = model, worker, log
+        self.began = time.monotonic()
+
+    def on_solution_callback(self) -> None:
+        if self.log is None:
+            return
+        objective = int(self.value(self.model.length))
+        bound = max(self.model.lower_bound, _ceil(self.best_objective_bound))
+        gap = (objective - bound) / objective
+        print(f"cpsat: worker {self.worker} {time.monotonic() - self.began:7.2f} s  "
+              f"length {objective}  bound {bound}  gap {100 * gap:.1f} %",
+              file=self.log, flush=True)

@@ -1,0 +1,394 @@
+"""Cycle-by-cycle list scheduling of the loop body (docs/scheduling.md, "List scheduler").
+
+Each cycle holds one word, and the scheduler picks it from two candidates:
+
+- a type-1 word: the most urgent ready add and the most urgent ready multiply;
+- a type-2 word: the most urgent unread input and the oldest ready output.
+
+The pick, in `_ListScheduler.pick`: when the register budget binds, the word that frees
+registers wins; otherwise the word carrying the op with the least slack wins when that op
+is urgent; otherwise a full type-1 word wins; a lone add or multiply gives way to an IB
+read, which is needed sooner or later anyway while the lone op may find a partner next
+cycle; otherwise a balanced lone op (one on the unit with more work left) wins over a
+type-2 word that only writes outputs.  So inputs are read just in time: when the units
+cannot both be fed, or when their readers become critical.  Outputs go out in the first
+type-2 word after they are ready.
+
+Urgency is height (`bounds.heights`, the critical path from a node to the end): an op's
+slack at cycle t is aim - t - height, aiming at the larger of the resource and
+critical-path bounds (the head-tail bound, often higher, would make ops urgent only in
+their last possible cycle, too late when several fall due together).  A second
+run replaces each height by what the first schedule allowed (`justified_heights`: how
+late the node could have issued, given where its readers went), which moves work that the
+first run left to the end, where only one unit had anything to do, to where it fits; the
+shorter of the two runs is kept.
+
+Register pressure is counted conservatively so that every schedule made fits the budget:
+a value holds a register from the cycle its op issues (not from its write, four cycles
+later) until its last reader issues.  An op that would exceed the budget waits.  When no
+op can ever fit, the next of `STRATEGIES` is tried; when the last one fails too,
+`ScheduleError` names the cycle and the count.
+
+Timing comes from the `Machine` (docs/isa.md, "Timing"): results of an op issued at t are
+read from t + latency, an IB read at t from t + 1, and at most `rf_writes_per_cycle`
+register writes land in one cycle (the input-bus rule).  Every write lands inside the body
+that issued it, so nothing is in flight across the branch.
+"""
+
+from __future__ import annotations
+
+import heapq
+from collections import Counter
+
+import networkx as nx
+
+from apacc.errors import ScheduleError
+from apacc.ir import graph as ir
+from apacc.machine import APAC, Machine
+from apacc.sched.bounds import (
+    VALUE_OPS,
+    heights,
+    latency,
+    lower_bounds,
+    write_offset,
+)
+from apacc.sched.schedule import Schedule
+
+UNITS = ("add", "mul")
+"""The ops of a type-1 word: one on the AU, one on the MU."""
+
+PRESSURE_MARGIN = len(UNITS)
+"""The budget binds when fewer registers are free than one type-1 word can claim."""
+
+STRATEGIES = ("height", "height, safe", "pressure", "in order")
+"""Tried in turn until one meets the register budget.  "height": height first, pressure
+only where the budget binds, a value counted from the cycle its write lands (exact, but
+a write may land when every register is taken: then this strategy gives up).  The others
+count a value from the cycle its op issues, so no write ever finds the registers full:
+"height, safe" as "height"; "pressure": register pressure first throughout, and an
+input is read only when no add or multiply can issue; "in order":
+the reference order one node at a time, which fits whenever the budget covers that
+order's own pressure (`reference_order`)."""
+
+
+def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None = None
+                  ) -> Schedule:
+    """A valid loop-body schedule for graph `g` (registers not yet assigned).
+
+    `registers` is the register budget (default: all of the machine's), shared by the
+    constants and the live values.  Raises `ScheduleError` when it cannot be met."""
+    budget = machine.registers if registers is None else registers
+    if budget > machine.registers:
+        raise ScheduleError(f"register budget {budget} exceeds the machine's "
+                            f"{machine.registers} registers")
+    constants = tuple(ir.constants(g))
+    if len(constants) > budget:
+        raise ScheduleError(f"register budget {budget} cannot be met: the program has "
+                            f"{len(constants)} constants, each in its own register")
+    bounds = lower_bounds(g, machine)
+    aim = max(bounds.resource, bounds.critical_path)
+    setting = (g, machine, budget - len(constants), aim)
+    cycle, length = _best_run(setting, bounds.value)
+    status = "optimal" if length == bounds.value else "list"
+    return Schedule(length=length, cycle=cycle, constants=constants, bounds=bounds,
+                    scheduler="list", status=status, best_bound=bounds.value)
+
+
+def _best_run(setting: tuple, bound: int) -> tuple[dict[int, int], int]:
+    """The shorter of the height run and the justified run (not needed when the first
+    meets `bound`) of the first strategy that meets the budget."""
+    g, machine = setting[0], setting[1]
+    failure = None
+    for strategy in STRATEGIES:
+        try:
+            first = _ListScheduler(*setting, strategy, heights(g, machine)).schedule()
+        except ScheduleError as e:
+            failure = e
+            continue
+        if strategy == "in order" or first[1] <= bound:
+            return first
+        try:
+            again = _ListScheduler(*setting, strategy,
+                                   justified_heights(g, machine, *first)).schedule()
+        except ScheduleError:
+            return first
+        return again if again[1] < first[1] else first
+    raise failure
+
+
+def justified_heights(g: nx.DiGraph, machine: Machine, cycle: dict[int, int], length: int
+                      ) -> dict[int, int]:
+    """Heights measured on a finished schedule: length minus the latest cycle each node
+    could have issued in without moving its readers."""
+    tallest = heights(g, machine)
+    height = {}
+    for n in tallest:
+        readers = ir.users(g, n)
+        latest = (min(cycle[r] for r in readers) - latency(ir.op(g, n), machine)
+                  if readers else length - tallest[n])
+        height[n] = length - latest
+    return height
+
+
+class _ListScheduler:
+    """The state of one list-scheduling run; `schedule()` runs it."""
+
+    def __init__(self, g: nx.DiGraph, machine: Machine, value_budget: int, aim: int,
+                 strategy: str, height: dict[int, int]):
+        self.g, self.machine, self.value_budget = g, machine, value_budget
+        self.aim, self.height = aim, height
+        self.margin = value_budget + 1 if strategy == "pressure" else PRESSURE_MARGIN
+        self.count_from_write = strategy == "height"
+        self.lazy_reads = strategy == "pressure"
+        self.order = reference_order(g) if strategy == "in order" else []
+        self.next_in_order = 0
+        self.kind = {n: ir.op(g, n) for n in g.nodes if ir.op(g, n) != "const"}
+        self.operands = {n: sorted({a for a in ir.args(g, n) if a in self.kind})
+                         for n in self.kind}
+        self.readers = {n: ir.users(g, n) for n in self.kind}
+        self.readers_left = {n: len(self.readers[n]) for n in self.kind}
+        self.operands_left = {n: len(self.operands[n]) for n in self.kind}
+        self.ready_at = dict.fromkeys(self.kind, 0)
+        self.remaining = Counter(self.kind.values())
+        self.cycle: dict[int, int] = {}
+        self.ready: dict[str, list] = {"add": [], "mul": [], "output": []}
+        self.unread = [(-self.height[n], n) for n in ir.inputs(g)]
+        heapq.heapify(self.unread)
+        self.in_flight: list[tuple[int, int]] = []  # (ready cycle, node)
+        self.occupied = 0  # values whose register is claimed
+        self.landings: list[int] = []  # cycles whose write claims a register (exact count)
+        self.releases: list[int] = []  # cycles at which an unread value's register frees
+        self.landing: Counter[int] = Counter()  # RF writes landing per cycle
+        self.last_landing = -1
+        for n, kind in self.kind.items():
+            if kind != "input" and not self.operands[n]:
+                self._make_ready(n)
+
+    # ---------------------------------------------------------------- the main loop
+
+    def schedule(self) -> tuple[dict[int, int], int]:
+        """Issue every node; return (cycle of each node, body length)."""
+        t, last_type1, end = 0, -1, 1
+        while len(self.cycle) < len(self.kind):
+            self._advance_to(t)
+            word = self.pick(t)
+            if not word and self._stuck(t):
+                raise ScheduleError(
+                    f"register budget cannot be met: at cycle {t}, "
+                    f"{self.value_budget - self._free()} live values fill the "
+                    f"{self.value_budget} registers left after the constants, and every "
+                    "ready operation needs one more")
+            for n in word:
+                self._issue(n, t)
+                kind = self.kind[n]
+                if kind in UNITS:
+                    last_type1 = t
+                    if not self.readers[n]:
+                        end = max(end, t + write_offset(kind, self.machine) + 1)
+            if self._free() < 0:
+                raise ScheduleError(f"register budget cannot be met: at cycle {t + 1}, "
+                                    f"{self.occupied} live values need the "
+                                    f"{self.value_budget} registers left after the constants")
+            if word:
+                end = max(end, t + 1)
+            t += 1
+        return self.cycle, max(end, last_type1 + 2)
+
+    def pick(self, t: int) -> list[int]:
+        """The word for cycle t: free registers when the budget binds, else serve the
+        most urgent op when it is urgent, else keep both units busy, else read an input
+        rather than run a lone op, else run a balanced lone op rather than only write.
+        (The "pressure" strategy reads inputs only when no add or multiply can issue.)"""
+        if self.order:
+            return self._in_order(t)
+        type1, type2 = self._type1_word(t), self._type2_word(t)
+        if not type1 or not type2:
+            return type1 or type2
+        if self._binding() and self._net(type1) != self._net(type2):
+            return min(type1, type2, key=self._net)
+        if self.lazy_reads:
+            return type1
+        slack1, slack2 = self._slack(type1, t), self._slack(type2, t)
+        if min(slack1, slack2) <= 0 and slack1 != slack2:
+            return type1 if slack1 < slack2 else type2
+        if len(type1) == len(UNITS):
+            return type1
+        if any(self.kind[n] == "input" for n in type2):
+            return type2
+        return type1 if self._balanced(type1) else type2
+
+    def _in_order(self, t: int) -> list[int]:
+        """The next nodes of the reference order, as many as one word takes, if ready."""
+        word: list[int] = []
+        while self.next_in_order < len(self.order):
+            n = self.order[self.next_in_order]
+            if not (_one_word([*word, n], self.kind) and self._can_issue(n, word, t)):
+                break
+            word.append(n)
+            self.next_in_order += 1
+        return word
+
+    def _can_issue(self, n: int, word: list[int], t: int) -> bool:
+        """Could n issue at t beside `word`: operands ready, a bus slot, registers?"""
+        kind = self.kind[n]
+        if kind != "input" and (self.operands_left[n] or self.ready_at[n] > t):
+            return False
+        if kind in VALUE_OPS:
+            lands = t + write_offset(kind, self.machine)
+            writes = self.landing[lands] + sum(
+                1 for m in word if self.kind[m] in VALUE_OPS
+                and t + write_offset(self.kind[m], self.machine) == lands)
+            if writes >= self.machine.rf_writes_per_cycle:
+                return False
+        return self._net([*word, n]) <= self._free()
+
+    # ---------------------------------------------------------------- candidate words
+
+    def _type1_word(self, t: int) -> list[int]:
+        word: list[int] = []
+        for kind in UNITS:
+            best = self._best_ready(kind, word, t)
+            if best is not None:
+                word.append(best)
+        return word
+
+    def _type2_word(self, t: int) -> list[int]:
+        word = []
+        output = self._top(self.ready["output"])
+        if output is not None:
+            word.append(output)
+        unread = self._top(self.unread)
+        if unread is not None and self._can_issue(unread, word, t):
+            word.append(unread)
+        return word
+
+    def _best_ready(self, kind: str, word: list[int], t: int) -> int | None:
+        """The most urgent ready op of `kind` that can issue beside `word`."""
+        heap = self.ready[kind]
+        top = self._top(heap)
+        if top is None or not self._can_issue(top, word, t) and not self._binding():
+            return None
+        if not self._binding():
+            return top
+        if len(heap) > 2 * (len(self.kind) - len(self.cycle)):
+            heap[:] = [entry for entry in heap if entry[1] not in self.cycle]
+            heapq.heapify(heap)
+        room = self._free() - self._net(word)
+        beside: dict[int, int] = {}
+        for m in word:
+            for a in self.operands[m]:
+                beside[a] = beside.get(a, 0) + 1
+        best, best_key = None, None
+        for _, n in heap:
+            if n in self.cycle:
+                continue
+            net = 1 - sum(1 for a in self.operands[n]
+                          if self.readers_left[a] == 1 + beside.get(a, 0))
+            key = (net, -self.height[n], n)
+            if net <= room and (best_key is None or key < best_key):
+                best, best_key = n, key
+        return best if best is not None and self._can_issue(best, word, t) else None
+
+    def _top(self, heap: list) -> int | None:
+        while heap and heap[0][1] in self.cycle:
+            heapq.heappop(heap)
+        return heap[0][1] if heap else None
+
+    # ---------------------------------------------------------------- measures
+
+    def _free(self) -> int:
+        return self.value_budget - self.occupied
+
+    def _binding(self) -> bool:
+        return self._free() - len(self.landings) < self.margin
+
+    def _net(self, word: list[int]) -> int:
+        """Registers claimed minus registers freed if `word` issued now."""
+        reads: dict[int, int] = {}
+        claimed = 0
+        for n in word:
+            claimed += self.kind[n] in VALUE_OPS
+            for a in self.operands[n]:
+                reads[a] = reads.get(a, 0) + 1
+        return claimed - sum(1 for a, k in reads.items() if self.readers_left[a] == k)
+
+    def _slack(self, word: list[int], t: int) -> int:
+        return self.aim - t - max(self.height[n] for n in word)
+
+    def _balanced(self, word: list[int]) -> bool:
+        """Does `word` shrink the larger of the remaining add and multiply counts?"""
+        left = {kind: self.remaining[kind] - sum(self.kind[n] == kind for n in word)
+                for kind in UNITS}
+        return max(left.values()) < max(self.remaining[k] for k in UNITS)
+
+    def _stuck(self, t: int) -> bool:
+        """Nothing fits now and nothing in flight can change that."""
+        return not self.in_flight and not self.releases and self.last_landing < t
+
+    # ---------------------------------------------------------------- state changes
+
+    def _advance_to(self, t: int) -> None:
+        while self.in_flight and self.in_flight[0][0] <= t:
+            self._make_ready(heapq.heappop(self.in_flight)[1])
+        while self.landings and self.landings[0] <= t:
+            heapq.heappop(self.landings)
+            self.occupied += 1
+        while self.releases and self.releases[0] <= t:
+            heapq.heappop(self.releases)
+            self.occupied -= 1
+
+    def _make_ready(self, n: int) -> None:
+        kind = self.kind[n]
+        key = (self.ready_at[n], n) if kind == "output" else (-self.height[n], n)
+        heapq.heappush(self.ready[kind], (key, n))
+
+    def _issue(self, n: int, t: int) -> None:
+        kind = self.kind[n]
+        self.cycle[n] = t
+        self.remaining[kind] -= 1
+        for a in self.operands[n]:
+            self.readers_left[a] -= 1
+            if self.readers_left[a] == 0:
+                self.occupied -= 1
+        if kind not in VALUE_OPS:
+            return
+        writes_at = t + write_offset(kind, self.machine)
+        if self.count_from_write:
+            heapq.heappush(self.landings, writes_at)
+        else:
+            self.occupied += 1
+        self.landing[writes_at] += 1
+        self.last_landing = max(self.last_landing, writes_at)
+        if not self.readers[n]:
+            heapq.heappush(self.releases, writes_at + 1)
+        available = t + latency(kind, self.machine)
+        for u in self.readers[n]:
+            self.operands_left[u] -= 1
+            self.ready_at[u] = max(self.ready_at[u], available)
+            if self.operands_left[u] == 0:
+                heapq.heappush(self.in_flight, (self.ready_at[u], u))
+
+
+def reference_order(g: nx.DiGraph) -> list[int]:
+    """The source order (`ir.topological`) with each input moved to just before its first
+    reader and each output to just after what it writes: the order the last strategy
+    follows, and whose register pressure it needs."""
+    position = {n: i for i, n in enumerate(ir.topological(g))}
+
+    def place(n: int) -> tuple[int, ...]:
+        kind = ir.op(g, n)
+        if kind == "input":
+            readers = ir.users(g, n)
+            return (min(position[u] for u in readers) if readers else len(position), 0, n)
+        if kind == "output":
+            return (*place(ir.args(g, n)[0]), n)
+        return (position[n], 1, n)
+
+    return sorted((n for n in g.nodes if ir.op(g, n) != "const"), key=place)
+
+
+def _one_word(nodes: list[int], kind: dict[int, str]) -> bool:
+    """Can `nodes` share one word: at most one of each kind, type 1 or type 2, not both?"""
+    kinds = [kind[n] for n in nodes]
+    type1 = sum(k in UNITS for k in kinds)
+    return len(set(kinds)) == len(kinds) and type1 in (0, len(kinds))

@@ -1,0 +1,6 @@
+state p = 0
+every setpoint:
+    input a
+    output y
+    p = a
+    y = p

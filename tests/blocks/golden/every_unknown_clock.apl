@@ -1,0 +1,4 @@
+state p = 0
+every tick:
+    input a
+    p := a

@@ -1,0 +1,4 @@
+input a
+output y
+state p = 0
+y = a

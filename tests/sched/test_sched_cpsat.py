@@ -1,0 +1,105 @@
+"""The CP-SAT scheduler (apacc/sched/cpsat.py): optimal on small shapes whose optimum is
+worked out by hand, never longer than the list schedule, never below the bound, always
+valid, and reproducible.  Time limits stay at a few seconds."""
+
+import io
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from schedkit import chain, chains, graphs, independent, random_graph, tree
+
+from apacc.errors import ScheduleError
+from apacc.sched import schedule
+from apacc.sched.cpsat import cpsat_schedule
+from apacc.sched.list_sched import list_schedule
+
+
+def test_a_list_schedule_on_the_bound_skips_the_solver():
+    s = cpsat_schedule(chain(3), log=io.StringIO())
+    assert (s.length, s.status, s.scheduler, s.best_bound) == (17, "optimal", "cpsat", 17)
+
+
+def test_reduction_tree_of_four_is_optimal():
+    # Four IB reads and the two first adds need six words, so the later of those adds is
+    # at cycle 5 at the earliest; the root add follows 5 cycles later, its OB write 5
+    # after that: cycle 15, which also branches.  So 16, above the resource and
+    # critical-path bounds (8 and 12).
+    g = tree(4)
+    s = cpsat_schedule(g, time_limit=10)
+    assert (s.length, s.status, s.best_bound) == (16, "optimal", 16)
+    assert (s.bounds.resource, s.bounds.critical_path) == (8, 12)
+
+
+def test_wide_independent_set_is_optimal():
+    # x at 0; two full type-1 words at 1 and 2; four OB writes from cycle 6 (the first
+    # result), the last one branching: 10 cycles, above the simple bounds (7 and 7).
+    g = independent(2)
+    s = cpsat_schedule(g, time_limit=10)
+    assert (s.length, s.status, s.best_bound) == (10, "optimal", 10)
+    assert (s.bounds.resource, s.bounds.critical_path) == (7, 7)
+
+
+def test_add_chain_meets_its_critical_path():
+    # the list scheduler already meets the critical path here; CP-SAT confirms it.
+    s = schedule(chain(5, "add"), scheduler="cpsat", time_limit=5)
+    assert s.length == s.bounds.value == 27 and s.status == "optimal"
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(graphs(max_ops=30), st.sampled_from([None, 16, 8]))
+def test_never_longer_than_the_list_schedule_and_always_valid(g, budget):
+    try:
+        listed = list_schedule(g, registers=budget)
+    except ScheduleError:
+        with pytest.raises(ScheduleError):
+            schedule(g, scheduler="cpsat", registers=budget, time_limit=0.5)
+        return
+    s = schedule(g, scheduler="cpsat", registers=budget, time_limit=0.5)
+    assert listed.bounds.value <= s.best_bound <= s.length <= listed.length
+    assert s.status in ("optimal", "feasible", "list")
+    if s.status == "optimal":
+        assert s.best_bound == s.length
+
+
+def test_tight_budget_schedules_stay_valid():
+    g = chains(6, 4)
+    s = schedule(g, scheduler="cpsat", registers=5, time_limit=2)
+    assert len(set(s.register.values())) <= 5
+    assert s.length <= list_schedule(g, registers=5).length
+
+
+def small_improvable():
+    """A graph on which the list schedule (40) is one cycle off the optimum CP-SAT proves."""
+    return random_graph(7, ops=30, inputs=5, outputs=3, locality=10)
+
+
+def test_cpsat_improves_on_the_list_schedule():
+    g = small_improvable()
+    s = schedule(g, scheduler="cpsat", time_limit=10)
+    assert (list_schedule(g).length, s.length, s.status, s.best_bound) == (40, 39, "optimal", 39)
+
+
+def test_same_input_same_schedule():
+    a = cpsat_schedule(small_improvable(), time_limit=10, workers=2)
+    b = cpsat_schedule(small_improvable(), time_limit=10, workers=2)
+    assert a == b and a.status == "optimal"
+
+
+def test_the_hint_bounds_the_result():
+    g = random_graph(5, ops=40, inputs=6, outputs=3)
+    hint = list_schedule(g)
+    s = cpsat_schedule(g, time_limit=1.0, hint=hint, workers=1)
+    assert s.length <= hint.length
+
+
+def test_progress_is_logged():
+    log = io.StringIO()
+    cpsat_schedule(small_improvable(), time_limit=10, log=log)
+    line = log.getvalue().splitlines()[0]
+    assert "length" in line and "bound" in line and "gap" in line
+
+
+def test_workers_must_be_positive():
+    with pytest.raises(ValueError):
+        cpsat_schedule(tree(4), workers=0)

@@ -1,0 +1,109 @@
+"""The list scheduler (apacc/sched/list_sched.py): every schedule it makes passes the
+independent verifier, whatever the graph and the register budget; it is never below the
+lower bound, optimal on shapes whose optimum is worked out by hand, deterministic, and
+when the budget binds it delays ops rather than failing."""
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from schedkit import chain, chains, graphs, independent, random_graph
+
+from apacc.errors import ScheduleError
+from apacc.ir import graph as ir
+from apacc.machine import Machine
+from apacc.sched import schedule
+from apacc.sched.list_sched import list_schedule, reference_order
+
+
+@settings(max_examples=60, deadline=None)
+@given(graphs(max_ops=300), st.sampled_from([None, 64, 24, 12, 8]))
+def test_every_schedule_passes_the_verifier(g, budget):
+    try:
+        s = schedule(g, registers=budget)
+    except ScheduleError as e:
+        assert budget is not None and "register budget" in e.message
+        return
+    assert s.length >= s.bounds.value == s.best_bound
+    assert s.status == ("optimal" if s.length == s.bounds.value else "list")
+
+
+def test_chains_are_optimal():
+    for kind in ("add", "mul"):
+        s = list_schedule(chain(6, kind))
+        assert s.length == 5 * 6 + 2 == s.bounds.value
+        assert s.status == "optimal"
+
+
+def test_wide_independent_ops_fill_both_units():
+    # 6 adds + 6 muls: x at 0, six full type-1 words, then 12 OB writes interleave.
+    s = list_schedule(independent(6))
+    assert s.length == s.bounds.value == 1 + 12 + 6
+
+
+def reference_pressure(g) -> int:
+    """Values live at once when `reference_order` runs one node at a time; a value nobody
+    reads is counted as live to the end."""
+    readers_left = {n: len(ir.users(g, n)) for n in g.nodes}
+    live = peak = 0
+    for n in reference_order(g):
+        for a in set(ir.args(g, n)):
+            if ir.op(g, a) != "const":
+                readers_left[a] -= 1
+                live -= readers_left[a] == 0
+        live += ir.op(g, n) != "output"
+        peak = max(peak, live)
+    return peak
+
+
+@settings(max_examples=40, deadline=None)
+@given(graphs(max_ops=200))
+def test_a_budget_covering_the_reference_order_is_always_met(g):
+    budget = len(ir.constants(g)) + reference_pressure(g)
+    s = schedule(g, registers=budget)
+    assert max(s.register.values(), default=0) < budget
+
+
+@pytest.mark.parametrize("budget", [4, 6, 10, 16])
+def test_a_tight_budget_delays_ops_instead_of_failing(budget):
+    g = chains(16, 6)
+    loose = schedule(g)
+    assert len(set(loose.register.values())) > 16
+    tight = schedule(g, registers=budget)
+    assert tight.length >= loose.length
+    assert len(set(tight.register.values())) <= budget
+
+
+def test_an_impossible_budget_is_a_clear_error():
+    g = random_graph(3, ops=120, inputs=10, outputs=4, locality=1000)
+    with pytest.raises(ScheduleError, match=r"register budget cannot be met: at cycle \d+, "
+                                            r"\d+ live values fill the \d+ registers left"):
+        schedule(g, registers=8)
+
+
+def test_a_budget_beyond_the_machine_is_refused():
+    with pytest.raises(ScheduleError, match="exceeds the machine's 256 registers"):
+        schedule(chain(2), registers=300)
+
+
+def test_too_many_constants_for_the_budget():
+    g = chain(2)
+    with pytest.raises(ScheduleError, match="1 constants"):
+        list_schedule(g, registers=0)
+
+
+def test_program_memory_overflow_names_the_count():
+    with pytest.raises(ScheduleError, match=r"needs 33 words \(1 constants \+ 32 loop-body "
+                                            r"cycles\); the PM holds 20"):
+        schedule(chain(6), Machine(pm_words=20))
+
+
+def test_same_graph_same_schedule():
+    a = schedule(random_graph(11, ops=250, inputs=9, outputs=5))
+    b = schedule(random_graph(11, ops=250, inputs=9, outputs=5))
+    assert a == b
+
+
+def test_machine_timing_is_read_from_the_machine():
+    slow = Machine(au_stages=6, mu_stages=6)
+    s = schedule(chain(4), slow)
+    assert s.length == 1 + 4 * slow.mu_latency + 1

@@ -1,0 +1,72 @@
+"""Register allocation (apacc/sched/regalloc.py): optimal interval colouring with the
+constants pinned, checked against a liveness count written here from the rules."""
+
+from collections import Counter
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from schedkit import graphs
+
+from apacc.errors import ScheduleError
+from apacc.ir import graph as ir
+from apacc.machine import APAC
+from apacc.sched.list_sched import list_schedule
+from apacc.sched.regalloc import allocate_registers
+from apacc.sched.verify import verify
+
+WRITE = {"input": 0, "add": APAC.au_write_offset, "mul": APAC.mu_write_offset}
+
+
+def most_live(g, s) -> int:
+    """The most values holding a register in any cycle: a value from the cycle after its
+    write through its last read, one cycle if nobody reads it."""
+    live = Counter()
+    for n, t in s.cycle.items():
+        kind = ir.op(g, n)
+        if kind not in WRITE:
+            continue
+        w = t + WRITE[kind]
+        reads = [s.cycle[u] for u in ir.users(g, n)]
+        live.update(range(w + 1, max(reads) + 1) if reads else [(w + 1) % s.length])
+    return max(live.values(), default=0)
+
+
+@settings(max_examples=40, deadline=None)
+@given(graphs(max_ops=150))
+def test_allocation_uses_exactly_the_most_live_values(g):
+    s = allocate_registers(g, list_schedule(g))
+    verify(g, s)
+    values = set(s.register.values()) - set(range(len(s.constants)))
+    assert len(values) == most_live(g, s)
+    assert max(s.register.values(), default=-1) == len(s.constants) + most_live(g, s) - 1
+
+
+@settings(max_examples=20, deadline=None)
+@given(graphs(max_ops=80))
+def test_constants_are_pinned_first_in_prologue_order(g):
+    s = allocate_registers(g, list_schedule(g))
+    assert [s.register[c] for c in s.constants] == list(range(len(s.constants)))
+    assert set(s.constants) == set(ir.constants(g))
+
+
+@settings(max_examples=20, deadline=None)
+@given(graphs(max_ops=120), st.data())
+def test_a_budget_below_the_pressure_names_cycle_and_count(g, data):
+    s = list_schedule(g)
+    need = len(s.constants) + most_live(g, s)
+    if need <= len(s.constants):
+        return
+    budget = data.draw(st.integers(len(s.constants), need - 1))
+    with pytest.raises(ScheduleError, match=r"register budget \d+ cannot be met: in cycle "
+                                            r"\d+, \d+ values are live beside \d+ constants"):
+        allocate_registers(g, s, registers=budget)
+    allocate_registers(g, s, registers=need)
+
+
+def test_too_many_constants():
+    g = ir.new_graph()
+    for v in range(5):
+        ir.add_node(g, "output", (ir.add_node(g, "const", value=float(v)),), name=f"y{v}")
+    with pytest.raises(ScheduleError, match="5 constants"):
+        allocate_registers(g, list_schedule(g), registers=4)
