@@ -15,9 +15,7 @@ from __future__ import annotations
 import io
 from dataclasses import dataclass, replace
 
-from apacc import __version__
 from apacc.backend.emit_blocks import Layout, emit_block_program
-from apacc.errors import ScheduleError
 from apacc.frontend import compile_blocks
 from apacc.ir.blocks import BlockProgram, optimise_blocks
 from apacc.ir.graph import op_counts
@@ -55,7 +53,7 @@ def optimise_text(text: str, filename: str, options):
 
 def compile_block_text(text: str, filename: str, options, log: io.TextIOBase | None = None):
     """Compile a block program to a verified, loadable image (an `apacc.compiler.Compiled`)."""
-    from apacc.compiler import Compiled
+    from apacc.compiler import Compiled, check_program_size, program_metadata
 
     lowered, optimised, pass_stats, diagnostics, source_hash = optimise_text(
         text, filename, options)
@@ -63,19 +61,9 @@ def compile_block_text(text: str, filename: str, options, log: io.TextIOBase | N
                              registers=options.registers, time_limit=options.time_limit,
                              log=log)
     stats = program_stats(sched, options)
-    metadata = {
-        "producer": f"apacc {__version__}",
-        "source": filename,
-        "source_sha256": source_hash,
-        "options": {"scheduler": options.scheduler, "registers": options.registers,
-                    "fold": options.fold, "defines": dict(options.defines),
-                    "pipeline": list(options.pipeline)},
-        "stats": stats,
-    }
+    metadata = program_metadata(filename, source_hash, options, stats)
     image, annotations, layout = emit_block_program(sched, options.machine, metadata)
-    if len(image.pm) > options.machine.pm_words:
-        raise ScheduleError(f"{filename}: error: program has {len(image.pm)} words; "
-                            f"the PM holds {options.machine.pm_words}")
+    check_program_size(image, filename, options.machine)
     verify_layout(image, layout, options.machine)
     stats["pm_words"] = len(image.pm)
     stats["cycles_per_setpoint"] = layout.cycles_per_setpoint()

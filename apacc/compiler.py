@@ -89,7 +89,18 @@ def compile_text(text: str, filename: str = "<source>", options: Options = Optio
     sched = schedule_graph(graph, options.machine, scheduler=options.scheduler,
                            registers=options.registers, time_limit=options.time_limit, log=log)
     stats = {**pass_stats[-1][1], **schedule_stats(sched, options)}
-    metadata = {
+    metadata = program_metadata(filename, source_hash, options, stats)
+    image, annotations = emit_program(graph, sched, options.machine, metadata)
+    check_program_size(image, filename, options.machine)
+    stats["pm_words"] = len(image.pm)
+    image = replace(image, metadata={**metadata, "stats": stats})
+    return Compiled(filename, source_hash, lowered, graph, pass_stats, sched, image,
+                    annotations, diagnostics, options, stats)
+
+
+def program_metadata(filename: str, source_hash: str, options: Options, stats: dict) -> dict:
+    """The container's metadata block: producer, source, the options that made it, stats."""
+    return {
         "producer": f"apacc {__version__}",
         "source": filename,
         "source_sha256": source_hash,
@@ -98,14 +109,13 @@ def compile_text(text: str, filename: str = "<source>", options: Options = Optio
                     "pipeline": list(options.pipeline)},
         "stats": stats,
     }
-    image, annotations = emit_program(graph, sched, options.machine, metadata)
-    if len(image.pm) > options.machine.pm_words:
+
+
+def check_program_size(image: Image, filename: str, machine: Machine) -> None:
+    """`ScheduleError` when the program does not fit the PM."""
+    if len(image.pm) > machine.pm_words:
         raise ScheduleError(f"{filename}: error: program has {len(image.pm)} words; "
-                            f"the PM holds {options.machine.pm_words}")
-    stats["pm_words"] = len(image.pm)
-    image = replace(image, metadata={**metadata, "stats": stats})
-    return Compiled(filename, source_hash, lowered, graph, pass_stats, sched, image,
-                    annotations, diagnostics, options, stats)
+                            f"the PM holds {machine.pm_words}")
 
 
 def schedule_stats(sched: Schedule, options: Options) -> dict:

@@ -18,30 +18,11 @@ import json
 import sys
 from pathlib import Path
 
+from apacc.cliargs import finite_number, whole_number
 from apacc.errors import ApaccError
 from apacc.fileio import write_atomic
 
 BUNDLED = Path(__file__).resolve().parents[2] / "examples" / "ne_servo.apl"
-
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text, 0)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a number >= 1, got {value}")
-    return value
-
-
-def _delay(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected microseconds, got {text!r}") from None
-    if not 0 <= value < float("inf"):
-        raise argparse.ArgumentTypeError(f"expected a delay >= 0 us, got {text}")
-    return value
 
 
 def _torque_limit(text: str) -> tuple[float, ...]:
@@ -76,9 +57,10 @@ def register(subparsers) -> None:
                         "(needs matplotlib)")
     p.add_argument("--no-refresh", action="store_true",
                    help="simulate the APAC without PM refresh (the paper's timing figures)")
-    p.add_argument("--ticks", type=_positive_int, metavar="N",
+    p.add_argument("--ticks", type=whole_number(1), metavar="N",
                    help="run only the first N ticks, rounded up to whole set points")
-    p.add_argument("--compute-delay", type=_delay, default=0.0, metavar="US",
+    p.add_argument("--compute-delay", type=finite_number("microseconds", positive=False),
+                   default=0.0, metavar="US",
                    help="microseconds from the encoder sample to the new torque, for both "
                         "controllers (the previous torque holds meanwhile; default 0, the "
                         "float64 reference's assumption; the chip's worst tick is printed)")

@@ -6,42 +6,12 @@ exhausted: program waits on IB at cycle N"); a fault is one line on stderr and e
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 
+from apacc.cliargs import finite_number, whole_number
 from apacc.errors import ApaccError
 from apacc.fileio import write_atomic
-
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text, 0)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a number >= 1, got {value}")
-    return value
-
-
-def _count(text: str) -> int:
-    try:
-        value = int(text, 0)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"expected a number >= 0, got {value}")
-    return value
-
-
-def _rate(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not value > 0 or value == float("inf"):
-        raise argparse.ArgumentTypeError(f"expected a positive rate, got {text}")
-    return value
 
 
 def register(subparsers) -> None:
@@ -63,7 +33,7 @@ def register(subparsers) -> None:
     src.add_argument("--ib-words", metavar="FILE",
                      help="raw IB words for a program without an I/O map: one number a line "
                           "(a value, or a 0x word)")
-    p.add_argument("--setpoints", type=_count, metavar="N",
+    p.add_argument("--setpoints", type=whole_number(0), metavar="N",
                    help="set points of seeded random inputs when neither --inputs nor "
                         "--ib-words is given (default 100)")
     p.add_argument("--seed", type=int, default=0, metavar="S",
@@ -79,9 +49,9 @@ def register(subparsers) -> None:
     p.add_argument("--arith", choices=("apac", "ieee"), default="apac",
                    help="apac: the machine's truncating arithmetic (default); ieee: float32 "
                         "round-to-nearest, for comparison")
-    p.add_argument("--max-cycles", type=_positive_int, metavar="N",
+    p.add_argument("--max-cycles", type=whole_number(1), metavar="N",
                    help="fault when the run reaches N M-cycles")
-    p.add_argument("--host-rate", type=_rate, metavar="R",
+    p.add_argument("--host-rate", type=finite_number("a rate", positive=True), metavar="R",
                    help="words per M-cycle the host moves into IB and out of OB (e.g. 0.25); "
                         "default: IB topped up whenever it has room, OB drained at once")
     p.add_argument("--trace", action="store_true",
