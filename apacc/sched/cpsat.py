@@ -10,11 +10,12 @@ modelled as a cumulative over live intervals; concrete registers are assigned af
 Reproducibility: CP-SAT's own multi-threaded search depends on thread timing, so each of
 the `workers` searches is a single-threaded CP-SAT run of its own seed (`seed`,
 `seed + 1`, ...), and the runs go side by side on threads: every search follows the same
-path on every run.  Where it stops is another matter: `time_limit` bounds both the
-wall-clock time and CP-SAT's deterministic time of each search.  A search that ends by
-proving optimality, by its deterministic limit, or without improving on the list schedule
-gives the same schedule every time; one cut short by the wall clock (the log says so) may
-stop at a different point of its path on a busier machine.
+path on every run.  Where it stops is decided by CP-SAT's deterministic time, not by the
+clock: `time_limit` seconds become `DETERMINISTIC_PER_SECOND * time_limit` deterministic
+units (the rate measured on this project's 2-core machine), so the same input gives the
+same schedule, and the same `.bin`, on any machine and under any load.  A wall-clock cap of
+`WALL_CLOCK_CAP * time_limit` guards against a very slow machine; a search it cuts short
+is logged as no longer reproducible.
 """
 
 from __future__ import annotations
@@ -33,6 +34,9 @@ from apacc.machine import APAC, Machine
 from apacc.sched.bounds import earliest_cycles, heights, latency, write_offset
 from apacc.sched.list_sched import list_schedule
 from apacc.sched.schedule import Schedule
+
+DETERMINISTIC_PER_SECOND = 0.5
+WALL_CLOCK_CAP = 4.0
 
 
 def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None = None,
@@ -83,16 +87,18 @@ def _search(model: _Model, seed: int, time_limit: float, log: TextIO | None,
     solver = cp_model.CpSolver()
     solver.parameters.num_workers = 1
     solver.parameters.random_seed = seed
-    solver.parameters.max_deterministic_time = time_limit
-    solver.parameters.max_time_in_seconds = time_limit
+    deterministic_limit = DETERMINISTIC_PER_SECOND * time_limit
+    solver.parameters.max_deterministic_time = deterministic_limit
+    solver.parameters.max_time_in_seconds = WALL_CLOCK_CAP * time_limit
     solver.parameters.infer_all_diffs = False
     status = solver.solve(model.model, _Progress(model, worker, log))
     if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
         return _Search(None, None, 0)
     length = int(solver.value(model.length))
     if (log is not None and status != cp_model.OPTIMAL
-            and solver.response_proto.deterministic_time < time_limit):
-        print(f"cpsat: worker {worker} stopped by the wall clock after {time_limit:g} s",
+            and solver.response_proto.deterministic_time < deterministic_limit):
+        print(f"cpsat: worker {worker} stopped by the wall-clock cap after "
+              f"{WALL_CLOCK_CAP * time_limit:g} s: this result may not reproduce",
               file=log, flush=True)
     bound = length if status == cp_model.OPTIMAL else _ceil(solver.best_objective_bound)
     return _Search(length, {n: int(solver.value(s)) for n, s in model.start.items()}, bound)
