@@ -40,19 +40,12 @@ def emit_program(g: nx.DiGraph, schedule: Schedule, machine: Machine = APAC,
         pm.append(encode(Type2(ib=reg[c])))
         notes.append(f"constant {_constant_name(g, c)}")
     start = len(pm)
-    at: dict[int, dict[str, int]] = defaultdict(dict)
-    for n, t in schedule.cycle.items():
-        at[t][ir.op(g, n)] = n
+    at = ops_by_cycle(g, schedule)
     for t in range(schedule.length):
         word = at.get(t, {})
         branch = t == schedule.length - 1
-        if "add" in word or "mul" in word:
-            ins = Type1(au=_alu(g, word.get("add"), reg), mu=_alu(g, word.get("mul"), reg))
-        else:
-            ins = Type2(ib=reg[word["input"]] if "input" in word else None,
-                        ob=reg[ir.args(g, word["output"])[0]] if "output" in word else None,
-                        seq=Seq.JUMP if branch else Seq.NEXT, target=start if branch else 0)
-        pm.append(encode(ins))
+        pm.append(encode(cycle_instruction(g, word, reg, *((Seq.JUMP, start, 0) if branch
+                                                           else (Seq.NEXT, 0, 0)))))
         notes.append(_annotate(g, word, branch))
     order = sorted(schedule.cycle, key=lambda n: (schedule.cycle[n], n))
     image = Image(
@@ -63,6 +56,26 @@ def emit_program(g: nx.DiGraph, schedule: Schedule, machine: Machine = APAC,
         metadata=dict(metadata or {}),
     )
     return image, notes
+
+
+def ops_by_cycle(g: nx.DiGraph, schedule: Schedule) -> dict[int, dict[str, int]]:
+    """Body cycle -> {op kind: node} of what issues in it (at most one of each kind)."""
+    at: dict[int, dict[str, int]] = defaultdict(dict)
+    for n, t in schedule.cycle.items():
+        at[t][ir.op(g, n)] = n
+    return at
+
+
+def cycle_instruction(g: nx.DiGraph, word: dict[str, int], reg, seq: Seq, target: int,
+                      count: int) -> Type1 | Type2:
+    """The instruction of one body cycle (docs/scheduling.md, "What a schedule is"): a
+    type-1 word if an add or a mul issues, else a type-2 word with the cycle's IB read and
+    OB write and the sequencing part `seq`, `target`, `count` (the block's last word)."""
+    if "add" in word or "mul" in word:
+        return Type1(au=_alu(g, word.get("add"), reg), mu=_alu(g, word.get("mul"), reg))
+    return Type2(ib=reg[word["input"]] if "input" in word else None,
+                 ob=reg[ir.args(g, word["output"])[0]] if "output" in word else None,
+                 seq=seq, target=target, count=count)
 
 
 def _alu(g: nx.DiGraph, n: int | None, reg) -> AluOp | None:
@@ -78,7 +91,8 @@ def _constant_name(g: nx.DiGraph, c: int) -> str:
     return f"{d['name']} = {value}" if d["name"] else value
 
 
-def _source(g: nx.DiGraph, n: int) -> str:
+def source_of(g: nx.DiGraph, n: int) -> str:
+    """Where node n came from, for listings: `file:line label`."""
     span = g.nodes[n]["span"]
     if span is None:
         return f"{ir.op(g, n)} node {n}"
@@ -89,8 +103,8 @@ def _source(g: nx.DiGraph, n: int) -> str:
 def _annotate(g: nx.DiGraph, word: dict[str, int], branch: bool) -> str:
     parts: list[str] = []
     for kind in ("add", "mul"):
-        if kind in word and _source(g, word[kind]) not in parts:
-            parts.append(_source(g, word[kind]))
+        if kind in word and source_of(g, word[kind]) not in parts:
+            parts.append(source_of(g, word[kind]))
     if "input" in word:
         parts.append(f"read {g.nodes[word['input']]['name']}")
     if "output" in word:

@@ -20,13 +20,13 @@ programs").  One annotation per PM word names what the word does in source terms
 
 from __future__ import annotations
 
-from collections import defaultdict
 from dataclasses import dataclass
 
 import networkx as nx
 
 from apacc.arith import values
-from apacc.backend.encoding import AluOp, Seq, Type1, Type2, encode
+from apacc.backend.emit import cycle_instruction, ops_by_cycle, source_of
+from apacc.backend.encoding import Seq, Type2, encode
 from apacc.backend.image import Image
 from apacc.ir import graph as ir
 from apacc.ir.blocks import is_state, state_of
@@ -121,38 +121,15 @@ def _transfers(b: BlockSchedule) -> tuple[list[str], list[str]]:
 def _emit_block(b: BlockSchedule, end: tuple, pm: list[int], notes: list[str]) -> None:
     g, s = b.graph, b.schedule
     reg = s.register
-    at: dict[int, dict[str, int]] = defaultdict(dict)
-    for n, t in s.cycle.items():
-        at[t][ir.op(g, n)] = n
+    at = ops_by_cycle(g, s)
     seq, target, count, what = end
     updated = {n: x for x, n in b.writers.items()}
     for t in range(s.length):
         word = at.get(t, {})
         last = t == s.length - 1
-        if "add" in word or "mul" in word:
-            ins = Type1(au=_alu(g, word.get("add"), reg), mu=_alu(g, word.get("mul"), reg))
-        else:
-            ins = Type2(ib=reg[word["input"]] if "input" in word else None,
-                        ob=reg[ir.args(g, word["output"])[0]] if "output" in word else None,
-                        seq=seq if last else Seq.NEXT, target=target if last else 0,
-                        count=count if last else 0)
-        pm.append(encode(ins))
+        pm.append(encode(cycle_instruction(g, word, reg, *((seq, target, count) if last
+                                                           else (Seq.NEXT, 0, 0)))))
         notes.append(_annotate(g, word, updated, what if last else ""))
-
-
-def _alu(g: nx.DiGraph, n: int | None, reg) -> AluOp | None:
-    if n is None:
-        return None
-    a, c = ir.args(g, n)
-    return AluOp(reg[a], reg[c], reg[n])
-
-
-def _source(g: nx.DiGraph, n: int) -> str:
-    span = g.nodes[n]["span"]
-    if span is None:
-        return f"{ir.op(g, n)} node {n}"
-    where = f"{span.file}:{span.line}"
-    return f"{where} {span.label}" if span.label else where
 
 
 def _name(g: nx.DiGraph, n: int) -> str:
@@ -164,8 +141,8 @@ def _annotate(g: nx.DiGraph, word: dict[str, int], updated: dict[int, str], cont
               ) -> str:
     parts: list[str] = []
     for kind in ("add", "mul"):
-        if kind in word and _source(g, word[kind]) not in parts:
-            parts.append(_source(g, word[kind]))
+        if kind in word and source_of(g, word[kind]) not in parts:
+            parts.append(source_of(g, word[kind]))
     if "input" in word:
         parts.append(f"read {_name(g, word['input'])}")
     if "output" in word:

@@ -24,7 +24,6 @@ in registers fixed for the whole program (docs/blocks.md, "Scheduling blocks").
 
 from __future__ import annotations
 
-import heapq
 from dataclasses import dataclass, field, replace
 from typing import TextIO
 
@@ -37,7 +36,7 @@ from apacc.ir import onchip
 from apacc.ir.blocks import Block, BlockProgram, StateVar, is_state, state_name, state_of
 from apacc.machine import APAC, Machine
 from apacc.sched.list_sched import list_schedule
-from apacc.sched.regalloc import live_intervals
+from apacc.sched.regalloc import colour_intervals, live_intervals
 from apacc.sched.schedule import SCHEDULERS, Schedule
 from apacc.sched.updates import land_updates
 
@@ -255,18 +254,10 @@ def allocate(g: nx.DiGraph, sched: Schedule, pool: Pool, writers: dict[str, int]
         register[n] = pool.state(x)
     intervals = {n: span for n, span in live_intervals(g, sched, machine).items()
                  if n not in register}
-    free = list(range(pool.size, budget))
-    busy: list[tuple[int, int]] = []
-    for n in sorted(intervals, key=lambda n: (intervals[n], n)):
-        start, end = intervals[n]
-        while busy and busy[0][0] <= start:
-            heapq.heappush(free, heapq.heappop(busy)[1])
-        if not free:
-            raise ScheduleError(
-                f"register budget {budget} cannot be met: in cycle {start + 1} of the "
-                f"{block} block, {len(busy) + 1} values are live beside {pool.size} "
-                "pinned registers (constants and states)")
-        r = heapq.heappop(free)
-        register[n] = r
-        heapq.heappush(busy, (end, r))
+    register.update(colour_intervals(
+        intervals, range(pool.size, budget),
+        lambda start, live: ScheduleError(
+            f"register budget {budget} cannot be met: in cycle {start + 1} of the "
+            f"{block} block, {live} values are live beside {pool.size} "
+            "pinned registers (constants and states)")))
     return register

@@ -49,18 +49,30 @@ def allocate_registers(g: nx.DiGraph, schedule: Schedule, machine: Machine = APA
         raise ScheduleError(f"register budget {budget} cannot be met: the program has "
                             f"{len(schedule.constants)} constants, each in its own register")
     register = {c: r for r, c in enumerate(schedule.constants)}
-    free = list(range(len(register), budget))
+    register.update(colour_intervals(
+        live_intervals(g, schedule, machine), range(len(register), budget),
+        lambda start, live: ScheduleError(
+            f"register budget {budget} cannot be met: in cycle {start + 1}, "
+            f"{live} values are live beside {len(schedule.constants)} constants")))
+    return replace(schedule, register=register)
+
+
+def colour_intervals(intervals: dict[int, tuple[int, int]], registers: range,
+                     overflow) -> dict[int, int]:
+    """Node -> register for live intervals (start, end): the greedy colouring of an
+    interval graph in order of start, each value taking the lowest register free at its
+    start; optimal, it uses exactly the largest number of values live at once.  When
+    `registers` runs out, raises `overflow(start, live)` for the cycle and the count."""
+    free = list(registers)
     busy: list[tuple[int, int]] = []  # (end, register) of values holding one
-    intervals = live_intervals(g, schedule, machine)
+    register = {}
     for n in sorted(intervals, key=lambda n: (intervals[n], n)):
         start, end = intervals[n]
         while busy and busy[0][0] <= start:
             heapq.heappush(free, heapq.heappop(busy)[1])
         if not free:
-            raise ScheduleError(
-                f"register budget {budget} cannot be met: in cycle {start + 1}, "
-                f"{len(busy) + 1} values are live beside {len(schedule.constants)} constants")
+            raise overflow(start, len(busy) + 1)
         r = heapq.heappop(free)
         register[n] = r
         heapq.heappush(busy, (end, r))
-    return replace(schedule, register=register)
+    return register
