@@ -11,7 +11,7 @@ The I/O map, if any, is printed as comments.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 import numpy as np
 
@@ -90,6 +90,16 @@ def disassemble(image: Image, hex_words: bool = False) -> str:
     With `hex_words`, each instruction line ends in a comment holding its address (decimal,
     as in `L<address>`) and its word as 13 hex digits.  Raises `EncodingError` naming the
     address of a word that does not decode."""
+    hex_comment = (lambda address, word: f"{address:4d}: {word:013x}") if hex_words else None
+    return program_text(image, "disassembly", ("inputs", "outputs"), hex_comment, _HEX_COLUMN)
+
+
+def program_text(image: Image, title: str, io_labels: tuple[str, str],
+                 comment: Callable[[int, int], str] | None, column: int) -> str:
+    """`image` in the assembler's syntax: a header (`title`, the I/O map under
+    `io_labels`), the init stream, then one instruction a line, followed by
+    `; comment(address, word)` at `column` where that is not empty.  The text re-assembles
+    to the same words (the disassembler and the compiler's listing both print this)."""
     program = []
     for address, word in enumerate(image.pm):
         try:
@@ -100,18 +110,18 @@ def disassemble(image: Image, hex_words: bool = False) -> str:
                       if isinstance(ins, Type2) and ins.seq in TARGETED
                       and ins.target < len(program)})
     label_of = {t: f"L{t}" for t in targets}
-    out = [f"; apacc disassembly: {len(program)} words, {len(image.init)} init words"]
-    if image.inputs:
-        out.append("; inputs: " + ", ".join(image.inputs))
-    if image.outputs:
-        out.append("; outputs: " + ", ".join(image.outputs))
+    out = [f"; apacc {title}: {len(program)} words, {len(image.init)} init words"]
+    for label, names in zip(io_labels, (image.inputs, image.outputs), strict=True):
+        if names:
+            out.append(f"; {label}: " + ", ".join(names))
     out.extend(_init_lines(image.init))
     for address, (ins, word) in enumerate(zip(program, image.pm, strict=True)):
         if address in label_of:
             out.append(f"{label_of[address]}:")
         text = _INDENT + format_instruction(ins, label_of)
-        if hex_words:
-            text = f"{text:<{_HEX_COLUMN}} ; {address:4d}: {word:013x}"
+        note = comment(address, word) if comment else ""
+        if note:
+            text = f"{text:<{column}} ; {note}"
         out.append(text)
     return "\n".join(out) + "\n"
 
