@@ -17,6 +17,7 @@ written, and the constant loaded.
 from __future__ import annotations
 
 from collections import defaultdict
+from collections.abc import Callable, Mapping
 
 import networkx as nx
 
@@ -46,7 +47,7 @@ def emit_program(g: nx.DiGraph, schedule: Schedule, machine: Machine = APAC,
         branch = t == schedule.length - 1
         pm.append(encode(cycle_instruction(g, word, reg, *((Seq.JUMP, start, 0) if branch
                                                            else (Seq.NEXT, 0, 0)))))
-        notes.append(_annotate(g, word, branch))
+        notes.append(annotate(g, word, "next set point" if branch else ""))
     order = sorted(schedule.cycle, key=lambda n: (schedule.cycle[n], n))
     image = Image(
         pm=tuple(pm),
@@ -100,15 +101,25 @@ def source_of(g: nx.DiGraph, n: int) -> str:
     return f"{where} {span.label}" if span.label else where
 
 
-def _annotate(g: nx.DiGraph, word: dict[str, int], branch: bool) -> str:
+def annotate(g: nx.DiGraph, word: dict[str, int], control: str = "",
+             updated: Mapping[int, str] | None = None,
+             name_of: Callable[[nx.DiGraph, int], str] | None = None) -> str:
+    """The listing comment of one cycle: the source of its ops, the values it reads and
+    writes (named by `name_of`, default the node's name), the state each op's result
+    lands in (`updated`: node -> state), and `control` (what the last word does)."""
+    name_of = name_of or (lambda graph, n: graph.nodes[n]["name"])
+    updated = updated or {}
     parts: list[str] = []
     for kind in ("add", "mul"):
         if kind in word and source_of(g, word[kind]) not in parts:
             parts.append(source_of(g, word[kind]))
     if "input" in word:
-        parts.append(f"read {g.nodes[word['input']]['name']}")
+        parts.append(f"read {name_of(g, word['input'])}")
     if "output" in word:
-        parts.append(f"write {g.nodes[word['output']]['name']}")
-    if branch:
-        parts.append("next set point")
+        parts.append(f"write {name_of(g, word['output'])}")
+    for kind in ("input", "add", "mul"):
+        if word.get(kind) in updated:
+            parts.append(f"-> state {updated[word[kind]]}")
+    if control:
+        parts.append(control)
     return "; ".join(parts)

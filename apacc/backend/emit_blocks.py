@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import networkx as nx
 
 from apacc.arith import values
-from apacc.backend.emit import cycle_instruction, ops_by_cycle, source_of
+from apacc.backend.emit import annotate, cycle_instruction, ops_by_cycle
 from apacc.backend.encoding import Seq, Type2, encode
 from apacc.backend.image import Image
 from apacc.ir import graph as ir
@@ -129,27 +129,9 @@ def _emit_block(b: BlockSchedule, end: tuple, pm: list[int], notes: list[str]) -
         last = t == s.length - 1
         pm.append(encode(cycle_instruction(g, word, reg, *((seq, target, count) if last
                                                            else (Seq.NEXT, 0, 0)))))
-        notes.append(_annotate(g, word, updated, what if last else ""))
+        notes.append(annotate(g, word, what if last else "", updated, _name))
 
 
 def _name(g: nx.DiGraph, n: int) -> str:
     name = g.nodes[n]["name"]
     return state_of(name) if is_state(name) else name
-
-
-def _annotate(g: nx.DiGraph, word: dict[str, int], updated: dict[int, str], control: str
-              ) -> str:
-    parts: list[str] = []
-    for kind in ("add", "mul"):
-        if kind in word and source_of(g, word[kind]) not in parts:
-            parts.append(source_of(g, word[kind]))
-    if "input" in word:
-        parts.append(f"read {_name(g, word['input'])}")
-    if "output" in word:
-        parts.append(f"write {_name(g, word['output'])}")
-    for kind in ("input", "add", "mul"):
-        if word.get(kind) in updated:
-            parts.append(f"-> state {updated[word[kind]]}")
-    if control:
-        parts.append(control)
-    return "; ".join(parts)
