@@ -191,8 +191,8 @@ def float64_runs(lowered: BlockProgram, sp, tk, entries):
     """Per output (I/O-map name, (K, B)): the unoptimised block in float64, its magnitude
     bound M and its chain depth, each block run started from the chip's states at its
     entry (`entries`, the trace of the APAC run), so the bound is that of one run."""
-    blocks = {b.name: b.graph for b in lowered.blocks}
-    absolute = {name: _absolute(g) for name, g in blocks.items()}
+    blocks = {b.name: onchip.prepare(b.graph) for b in lowered.blocks}
+    absolute = {b.name: onchip.prepare(_absolute(b.graph)) for b in lowered.blocks}
     depth = {b.name: nx.dag_longest_path_length(b.graph) for b in lowered.spliced().blocks}
     ref: dict[str, list] = {}
     mag: dict[str, list] = {}

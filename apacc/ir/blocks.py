@@ -203,6 +203,7 @@ def evaluate_blocks(program: BlockProgram, setpoint_inputs: Mapping[str, np.ndar
     setpoints = _setpoint_count(program, setpoint_inputs, tick_inputs or {}, setpoints)
     batch = _batch_shape(program, setpoint_inputs, tick_inputs or {})
     state = {s.name: _initial(s, arithmetic) for s in program.states}
+    ready = {b.name: onchip.prepare(b.graph) for b in program.blocks}
     outs: dict[str, dict[str, list]] = {b.name: {n: [] for n in b.outputs()}
                                         for b in program.blocks}
     for k in range(setpoints):
@@ -210,7 +211,8 @@ def evaluate_blocks(program: BlockProgram, setpoint_inputs: Mapping[str, np.ndar
                  for name in program.setpoint.inputs()}
         if trace is not None:
             trace.append((SETPOINT, k, None, dict(state)))
-        _run_block(program.setpoint, given, state, step, outs[SETPOINT], batch)
+        _run_block(program.setpoint, ready[SETPOINT], given, state, step, outs[SETPOINT],
+                   batch)
         tick = program.tick
         rows: dict[str, list] = {n: [] for n in (tick.outputs() if tick else ())}
         for n in range(program.ticks):
@@ -218,7 +220,7 @@ def evaluate_blocks(program: BlockProgram, setpoint_inputs: Mapping[str, np.ndar
                      for name in tick.inputs()}
             if trace is not None:
                 trace.append((TICK, k, n, dict(state)))
-            _run_block(tick, given, state, step, rows, batch)
+            _run_block(tick, ready[TICK], given, state, step, rows, batch)
         for name, values in rows.items():
             outs[TICK][name].append(values)
     tick_shape = (setpoints, program.ticks)
@@ -230,12 +232,12 @@ def evaluate_blocks(program: BlockProgram, setpoint_inputs: Mapping[str, np.ndar
 
 
 def _stepper(arithmetic: str):
-    """(graph, inputs as float64 values) -> outputs, in the chosen arithmetic."""
+    """(cut graph, inputs as float64 values) -> outputs, in the chosen arithmetic."""
     if arithmetic == "float64":
         return lambda g, given: onchip.evaluate_cut(g, given, evaluate_float64,
                                                     sincos_float64)
 
-    def apac(g: nx.DiGraph, given) -> dict[str, np.ndarray]:
+    def apac(g: onchip.CutGraph, given) -> dict[str, np.ndarray]:
         out = onchip.evaluate_cut(g, given, evaluate_apac, _sincos_words)
         return {name: arith.values(words) for name, words in out.items()}
 
@@ -248,11 +250,11 @@ def _sincos_words(argument_words: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return arith.values(c), arith.values(s)
 
 
-def _run_block(block: Block, given: dict, state: dict, step, outs: dict[str, list],
-               batch: tuple[int, ...]) -> None:
+def _run_block(block: Block, ready: onchip.CutGraph, given: dict, state: dict, step,
+               outs: dict[str, list], batch: tuple[int, ...]) -> None:
     reads = block.state_reads()
     inputs = {**given, **{state_name(s): state[s] for s in reads}}
-    result = step(block.graph, inputs)
+    result = step(ready, inputs)
     for name, values in result.items():
         if is_state(name):
             continue

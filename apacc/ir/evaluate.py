@@ -15,12 +15,14 @@ Both take `inputs`, a mapping from input name to a scalar or a 1-D array; all ar
 one common length (the batch), scalars are repeated along it, and with scalars only the
 batch has length 1.  Names the graph does not read are ignored (a CSV may carry more
 columns); a name the graph reads but `inputs` lacks is an `ApaccError`.  Both return
-output name -> 1-D array of the batch length, in output-node id order.
+output name -> 1-D array of the batch length, in output-node id order.  Either takes a
+graph or its `Plan` (the graph flattened once, for a block evaluated at every tick).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 
 import networkx as nx
 import numpy as np
@@ -31,12 +33,47 @@ from apacc.errors import ApaccError
 from apacc.ir import graph as ir
 
 
-def evaluate_float64(g: nx.DiGraph, inputs: Mapping[str, ArrayLike]) -> dict[str, np.ndarray]:
+@dataclass(frozen=True)
+class Plan:
+    """A graph flattened for evaluation: its nodes in `ir.topological` order, each as
+    (op, argument indices into that order, payload: input name, const value or output
+    name), and after each the earlier values no later node reads (freed as it runs)."""
+
+    steps: tuple[tuple[str, tuple[int, ...], object], ...]
+    frees: tuple[tuple[int, ...], ...]
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+
+
+def plan(g: nx.DiGraph) -> Plan:
+    """The evaluation plan of g (its inputs and outputs in node id order)."""
+    order = ir.topological(g)
+    index = {n: i for i, n in enumerate(order)}
+    last: dict[int, int] = {}
+    steps = []
+    for i, n in enumerate(order):
+        d = g.nodes[n]
+        args = tuple(index[x] for x in d["args"])
+        for a in args:
+            last[a] = i
+        payload = d["value"] if d["op"] == "const" else d.get("name")
+        steps.append((d["op"], args, payload))
+    frees: list[list[int]] = [[] for _ in order]
+    for a, i in last.items():
+        frees[i].append(a)
+    return Plan(tuple(steps), tuple(tuple(f) for f in frees),
+                tuple(g.nodes[n]["name"] for n in ir.inputs(g)),
+                tuple(g.nodes[n]["name"] for n in sorted(ir.outputs(g))))
+
+
+def evaluate_float64(g: nx.DiGraph | Plan,
+                     inputs: Mapping[str, ArrayLike]) -> dict[str, np.ndarray]:
     """Output name -> float64 values of the graph for each input row."""
-    rows = _batch(g, inputs)
+    p = g if isinstance(g, Plan) else plan(g)
+    rows = _batch(p, inputs)
     size = _size(rows)
     return _run(
-        g,
+        p,
         leaf_input=lambda name: np.broadcast_to(rows[name].astype(np.float64), (size,)),
         leaf_const=lambda value: np.full(size, value, dtype=np.float64),
         add=np.add,
@@ -46,18 +83,19 @@ def evaluate_float64(g: nx.DiGraph, inputs: Mapping[str, ArrayLike]) -> dict[str
 
 
 def evaluate_apac(
-    g: nx.DiGraph, inputs: Mapping[str, ArrayLike], ieee: bool = False
+    g: nx.DiGraph | Plan, inputs: Mapping[str, ArrayLike], ieee: bool = False
 ) -> dict[str, np.ndarray]:
     """Output name -> uint32 result words of the graph in APAC arithmetic for each input row.
 
     `ieee=True` uses numpy float32 round-to-nearest in place of the APAC's truncation
     (arith's `ieee` mode), for comparing the two.  Overflow raises `ArithmeticOverflow`
     with the first offending row as its index."""
-    rows = _batch(g, inputs)
+    p = g if isinstance(g, Plan) else plan(g)
+    rows = _batch(p, inputs)
     size = _size(rows)
     minus_one = arith.words(-1.0)
     return _run(
-        g,
+        p,
         leaf_input=lambda name: np.broadcast_to(arith.words(rows[name]), (size,)),
         leaf_const=lambda value: np.broadcast_to(arith.words(value), (size,)),
         add=lambda a, b: arith.au_add(a, b, ieee),
@@ -66,12 +104,11 @@ def evaluate_apac(
     )
 
 
-def _batch(g: nx.DiGraph, inputs: Mapping[str, ArrayLike]) -> dict[str, np.ndarray]:
+def _batch(p: Plan, inputs: Mapping[str, ArrayLike]) -> dict[str, np.ndarray]:
     """The graph's input names -> their values as numpy arrays, checked."""
     rows: dict[str, np.ndarray] = {}
     missing = []
-    for n in ir.inputs(g):
-        name = g.nodes[n]["name"]
+    for name in p.inputs:
         if name not in inputs:
             missing.append(name)
             continue
@@ -93,7 +130,7 @@ def _size(rows: Mapping[str, np.ndarray]) -> int:
 
 
 def _run(
-    g: nx.DiGraph,
+    p: Plan,
     *,
     leaf_input: Callable[[str], np.ndarray],
     leaf_const: Callable[[float], np.ndarray],
@@ -101,28 +138,22 @@ def _run(
     mul: Callable[[np.ndarray, np.ndarray], np.ndarray],
     neg: Callable[[np.ndarray], np.ndarray],
 ) -> dict[str, np.ndarray]:
-    """Evaluate every node in topological order; drop a value once its last reader ran."""
+    """Evaluate every step in order; drop a value once its last reader ran."""
     value: dict[int, np.ndarray] = {}
-    pending = {n: g.out_degree(n) for n in g.nodes}
-    results: dict[int, np.ndarray] = {}
-    for n in ir.topological(g):
-        d = g.nodes[n]
-        a = [value[x] for x in d["args"]]
-        kind = d["op"]
+    results: dict[str, np.ndarray] = {}
+    for i, ((kind, a, payload), frees) in enumerate(zip(p.steps, p.frees, strict=True)):
         if kind == "input":
-            value[n] = leaf_input(d["name"])
+            value[i] = leaf_input(payload)
         elif kind == "const":
-            value[n] = leaf_const(d["value"])
+            value[i] = leaf_const(payload)
         elif kind == "add":
-            value[n] = add(a[0], a[1])
+            value[i] = add(value[a[0]], value[a[1]])
         elif kind == "mul":
-            value[n] = mul(a[0], a[1])
+            value[i] = mul(value[a[0]], value[a[1]])
         elif kind == "neg":
-            value[n] = neg(a[0])
+            value[i] = neg(value[a[0]])
         else:
-            results[n] = np.array(a[0])
-        for x in set(d["args"]):
-            pending[x] -= 1
-            if pending[x] == 0:
-                del value[x]
-    return {g.nodes[n]["name"]: results[n] for n in sorted(results)}
+            results[payload] = np.array(value[a[0]])
+        for x in frees:
+            del value[x]
+    return {name: results[name] for name in p.outputs}

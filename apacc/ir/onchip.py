@@ -23,11 +23,13 @@ are filled from the cut outputs, round after round, one round per level of nesti
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 
 import networkx as nx
 import numpy as np
 
 from apacc.ir import graph as ir
+from apacc.ir.evaluate import Plan, plan
 from apacc.ir.passes.lib.rewrite import Rewriter, remove_dead
 from apacc.servo.sincos import SINCOS
 
@@ -102,29 +104,49 @@ def _instantiate(rw: Rewriter, arg: int, span: ir.Span | None) -> dict[str, int]
     return {name: env[name] for name in SINCOS.outputs}
 
 
-Evaluator = Callable[[nx.DiGraph, Mapping[str, np.ndarray]], dict[str, np.ndarray]]
+Evaluator = Callable[[Plan, Mapping[str, np.ndarray]], dict[str, np.ndarray]]
 SinCos = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
 
 
-def evaluate_cut(g: nx.DiGraph, inputs: Mapping[str, np.ndarray], evaluate: Evaluator,
-                 sincos: SinCos, fill: float = 0.0) -> dict[str, np.ndarray]:
+@dataclass(frozen=True)
+class CutGraph:
+    """A cut graph made ready to evaluate again and again (a block at every tick): its
+    evaluation plan, each cut's output name with the names of the halves it brings back,
+    and how many rounds the cuts need (one per level of nesting, plus one)."""
+
+    plan: Plan
+    cuts: tuple[tuple[str, tuple[tuple[str, str], ...]], ...]
+    rounds: int
+
+
+def prepare(g: nx.DiGraph) -> CutGraph:
+    """g as a `CutGraph`."""
+    table = cuts(g)
+    halves = tuple((name, tuple((half, half_name(name, half)) for half in HALVES
+                                if half in table[name][1]))
+                   for name in table)
+    return CutGraph(plan(g), halves, _nesting(g, table) + 1)
+
+
+def evaluate_cut(g: nx.DiGraph | CutGraph, inputs: Mapping[str, np.ndarray],
+                 evaluate: Evaluator, sincos: SinCos,
+                 fill: float = 0.0) -> dict[str, np.ndarray]:
     """Outputs of cut graph g by `evaluate`, with `sincos(argument) -> (cos, sin)` standing
     in for each cut; the cut outputs are left out of the result.  `fill` is what the cut
     inputs hold before their first round."""
-    table = cuts(g)
+    cg = g if isinstance(g, CutGraph) else prepare(g)
     given = dict(inputs)
-    for _, halves in table.values():
-        for n in halves.values():
-            given[g.nodes[n]["name"]] = fill
-    rounds = _nesting(g, table) + 1
-    for _ in range(rounds):
-        out = evaluate(g, given)
-        for name, (_, halves) in table.items():
+    for _, halves in cg.cuts:
+        for _, name in halves:
+            given[name] = fill
+    for _ in range(cg.rounds):
+        out = evaluate(cg.plan, given)
+        for name, halves in cg.cuts:
             c, s = sincos(out[name])
-            for half, value in zip(HALVES, (c, s), strict=True):
-                if half in halves:
-                    given[half_name(name, half)] = value
-    return {k: v for k, v in evaluate(g, given).items() if not is_cut(k)}
+            values = dict(zip(HALVES, (c, s), strict=True))
+            for half, half_input in halves:
+                given[half_input] = values[half]
+    return {k: v for k, v in evaluate(cg.plan, given).items() if not is_cut(k)}
 
 
 def _nesting(g: nx.DiGraph, table: dict) -> int:
