@@ -10,7 +10,10 @@ max(R, 1) words of credit while a FIFO is full or empty.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
+
+import numpy as np
 
 from apacc.errors import ApaccError
 from apacc.sim.state import MachineState
@@ -53,3 +56,28 @@ class Host:
             self.sent += n_in
         for _ in range(n_out):
             self.received.append(ob.popleft())
+
+    def quiet_cycles(self, state: MachineState, most: int) -> int:
+        """Take the host's part of the next M-cycles, up to `most`, for as long as it moves
+        no word (only the credits accrue, exactly as `act` accrues them, one float add a
+        cycle), and return how many there were.  The engine runs through a stall with it
+        in one step."""
+        room = state.machine.ib_depth - len(state.ib)
+        can_in, can_out = room > 0 and self.sent < len(self.stream), len(state.ob) > 0
+        if self.rate is None:
+            return 0 if can_in or can_out else most
+        rate, cap = self.rate, max(self.rate, 1.0)
+        # from any credit, a FIFO that can move a word does so within 1/rate + 1 cycles,
+        # and one that cannot has reached its cap by then
+        n = min(most, math.ceil(1.0 / rate) + 2)
+        credits = [np.minimum(np.add.accumulate(np.concatenate(([c], np.full(n, rate))))[1:],
+                             cap) for c in (self._in_credit, self._out_credit)]
+        moves = np.zeros(n, dtype=bool)
+        for movable, after in zip((can_in, can_out), credits, strict=True):
+            if movable:
+                moves |= after >= 1.0
+        k = int(np.argmax(moves)) if moves.any() else most
+        if k:
+            last = min(k, n) - 1
+            self._in_credit, self._out_credit = (float(after[last]) for after in credits)
+        return k

@@ -110,9 +110,9 @@ class ReferenceEngine:
             st.pcs[-1] = pc + 1
         else:
             if ins.ib is not None and not st.ib:
-                return HOST_EXHAUSTED if self.host.exhausted else self._frozen(st, "stall")
+                return HOST_EXHAUSTED if self.host.exhausted else self._stalled(st)
             if ins.ob is not None and len(st.ob) >= m.ob_depth:
-                return self._frozen(st, "stall")
+                return self._stalled(st)
             kind = "type2"
             issued = (None, None)
             taken = self._condition(st, ins.cond) != ins.invert
@@ -151,6 +151,25 @@ class ReferenceEngine:
         if self.observer is not None:
             self._observe(st, st.cycle, kind, st.pc, (None, None), [])
         st.cycle += 1
+        return None
+
+    def _stalled(self, st: MachineState) -> None:
+        """A stall cycle, then every following cycle in which the host moves no word (so
+        the machine stays stalled): counted as stall or refresh cycles in one loop, up to
+        the cycle limit.  With an observer each cycle goes through `cycle`, to be seen."""
+        self._frozen(st, "stall")
+        if self.observer is not None:
+            return None
+        limit = self.max_cycles
+        start = st.cycle
+        k = self.host.quiet_cycles(st, (1 << 62) if limit is None else max(limit - start, 0))
+        refreshes = 0
+        if self.refresh:  # cycles t with t % P == P - 1 in [start, start + k)
+            period = self.machine.refresh_period
+            refreshes = (start + k) // period - start // period
+        st.counters.refresh += refreshes
+        st.counters.stall += k - refreshes
+        st.cycle += k
         return None
 
     def _read(self, st: MachineState, register: int) -> int:

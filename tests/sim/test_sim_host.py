@@ -4,10 +4,12 @@ from collections import deque
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from simhelpers import asm
 
 from apacc import arith
-from apacc.errors import ApaccError
+from apacc.errors import ApaccError, MachineFault
 from apacc.machine import APAC
 from apacc.sim import simulate
 from apacc.sim.host import Host
@@ -59,6 +61,27 @@ def test_slow_host_stalls_the_whole_machine_and_the_schedule_stays_valid():
     slow = simulate(image, ib_words=words, host=0.1)
     assert slow.ob_words == fast.ob_words
     assert slow.counters.stall > 0 and slow.counters.active == fast.counters.active
+
+
+@settings(max_examples=25, deadline=None)
+@given(rate=st.one_of(st.floats(1 / 1024, 3.0), st.sampled_from([0.1, 1 / 3, 0.7, 1.0])),
+       refresh=st.booleans(), limit=st.one_of(st.none(), st.integers(1, 3000)))
+def test_a_stall_run_through_in_one_step_equals_one_cycle_at_a_time(rate, refresh, limit):
+    """Without an observer the reference engine runs through the cycles in which a slow
+    host moves no word in one step (`Host.quiet_cycles`); with one (a trace) it steps every
+    cycle.  Counters, OB words, the end and any cycle-limit fault agree."""
+    image = asm(open("examples/dot3.s").read())
+    words = arith.words(np.random.default_rng(5).uniform(-3, 3, 30)).tolist()
+
+    def run(trace):
+        try:
+            r = simulate(image, ib_words=words, host=rate, refresh=refresh, max_cycles=limit,
+                         trace=trace)
+        except MachineFault as fault:
+            return str(fault)
+        return r.counters, r.ob_words, r.end, r.total_cycles
+
+    assert run(None) == run(lambda line: None)
 
 
 def test_host_stream_is_init_then_set_point_words():
