@@ -78,6 +78,7 @@ class BlockInfo:
     type1_before: list = field(default_factory=lambda: [0])
     line_cycle: list = field(default_factory=list)
     exits: list = field(default_factory=list)
+    loops: bool = False  # an exit leads back to `pc` with `entry` in flight
 
 
 def entry_names(signature: Signature) -> list[str]:
@@ -116,8 +117,10 @@ def generate(program: DecodedProgram, machine: Machine, pc: int,
     params = ", ".join(entry_names(entry) + ["*", "_me=_ME", "_nx=_NX"])
     w.emit(f"def block({params}):", 0)
     w.emit("global pos, F, A, NAU, NMU, NT1, LC, T1F, T1L", 1)
-    w.emit("R = _R; S = _S; out = _out; ip = pos; f = F", 1)
+    w.emit("R = _R; S = _S; out = _out", 1)
+    loop_start = len(w.lines)
     w.emit("try:", 1)
+    w.emit("ip = pos; f = F")
     w.emit("if A > AMAX - {length}: bail(_me, 0, locals())")
     length_line = len(w.lines) - 1
 
@@ -180,6 +183,8 @@ def generate(program: DecodedProgram, machine: Machine, pc: int,
     w.lines[length_line] = w.lines[length_line].format(length=info.length)
     w.emit("except (TypeError, ArithmeticOverflow) as e:", 1)
     w.emit("bail(_me, _me.line_cycle[e.__traceback__.tb_lineno], locals())")
+    if info.loops:
+        _loop_in_place(w, loop_start)
     return info, "\n".join(w.lines) + "\n"
 
 
@@ -272,11 +277,27 @@ def _exit(w: _Writer, info: BlockInfo, to_pc: int | None, wa: int, wm: int,
         w.emit(f"T1L = A + {issuing[-1]}", indent)
     info.exits.append(Exit(to_pc, signature, values))
     tup = f"({', '.join(values)},)" if values else "()"
-    w.emit(f"pos = ip; F = f; A += {info.length}; NAU += {info.au_before[info.length]}; "
-           f"NMU += {info.mu_before[info.length]}; NT1 += {info.type1_before[info.length]}",
-           indent)
+    counts = (("NAU", info.au_before), ("NMU", info.mu_before), ("NT1", info.type1_before))
+    w.emit("; ".join([f"pos = ip; F = f; A += {info.length}"]
+                     + [f"{name} += {before[info.length]}" for name, before in counts
+                        if before[info.length]]), indent)
+    if to_pc == info.pc and signature == info.entry:  # back to this block's start
+        info.loops = True
+        if values:
+            w.emit(f"{', '.join(entry_names(signature))} = {', '.join(values)}", indent)
+        w.emit("continue", indent)
+        return
     target = f"lookup({dynamic}, _me, {index})" if dynamic else f"_nx[{index}]"
     w.emit(f"return {target}, {tup}", indent)
+
+
+def _loop_in_place(w: _Writer, first: int) -> None:
+    """Wrap the lines from `first` (the try statement) to the end in `while True:`: an
+    exit back to the block's own start is then a `continue`, not a trip through the
+    engine's trampoline (a tight loop runs many times faster)."""
+    w.lines[first:] = ["    " + line for line in w.lines[first:]]
+    w.lines.insert(first, "    while True:")
+    w.info.line_cycle.insert(first + 1, 0)  # line_cycle[n] belongs to source line n
 
 
 def _sequence(w: _Writer, info: BlockInfo, ins: Type2, at: int, wa: int, wm: int,

@@ -167,3 +167,31 @@ def test_batch_reports_the_fault_of_the_sample_that_overflows():
     words = arith.words([1.0, 2.0, 1e30, 1e30, 3.0, 4.0]).reshape(3, 2)
     with pytest.raises(MachineFault, match=r"^sample 1: fault: arithmetic overflow at cycle 2"):
         simulate_batch(image, words)
+
+
+@pytest.mark.parametrize("limit", [3, 17, 18, 19, 64, 700, 20011])
+def test_a_block_that_loops_to_itself_runs_in_place_and_agrees(limit):
+    """A block whose exit leads back to its own start with the same ops in flight runs as
+    a loop inside its function (no trip through the trampoline); results in flight across
+    the back edge, the cycle-limit fault and its cycle, the registers and the OB word
+    agree with the reference engine."""
+    from apacc.machine import APAC
+    from apacc.sim.blockgen import generate
+    from apacc.sim.program import DecodedProgram
+
+    text = ("        r1 = ib\n        r2 = ib\n        lc = 50\n"
+            "top:    r3 = r1 + r2 | r4 = r1 * r2\n" + "        nop\n" * 4
+            + "        r1 = r3 + r2\n        loop top\n        lc = 300\n"
+            "again:  r1 = r1 + r2\n        loop again\n        ob = r1\n        halt\n")
+    image = asm(text)
+    kw = dict(ib_words=stream(7, 2), refresh=True, max_cycles=limit)
+    assert outcome(image, engine="fast", **kw) == outcome(image, engine="reference", **kw)
+    program = DecodedProgram(image)
+    signature = ((None,) * APAC.au_write_offset, (None,) * APAC.mu_write_offset)
+    seen = []
+    for _ in range(4):  # entered idle, then with one, two adds of earlier trips in flight
+        info, code = generate(program, APAC, 11, signature)  # pc 11: again
+        seen.append(info.loops)
+        signature = info.exits[0].signature
+    assert seen == [False, False, True, True]
+    assert "while True:" in code and "continue" in code
