@@ -23,4 +23,4 @@ def example_text() -> str:
 @pytest.fixture(scope="session", params=["list", "cpsat"])
 def compiled_example(request, example_text):
     return compile_text(example_text, "examples/ne_dynamics.apl",
-                        Options(scheduler=request.param, time_limit=20.0))
+                        Options(scheduler=request.param, time_limit=5.0))
