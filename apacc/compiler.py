@@ -14,8 +14,8 @@ be run and tested on its own.
 
 from __future__ import annotations
 
-import io
 from dataclasses import dataclass, field, replace
+from typing import TextIO
 
 import networkx as nx
 
@@ -115,7 +115,7 @@ class Compiled:
 
 
 def compile_text(text: str, filename: str = "<source>", options: Options = Options(),
-                 log: io.TextIOBase | None = None) -> Compiled:
+                 log: TextIO | None = None) -> Compiled:
     """Compile one source file to a verified, loadable program image."""
     machine = options.machine
     lowered = lower_source(text, filename, defines=dict(options.defines), fold=options.fold,

@@ -108,7 +108,7 @@ def run(args: argparse.Namespace) -> int:
     compiled = compile_text(text, args.source, options, log=sys.stderr)
     print_warnings(compiled.diagnostics)
     listing = format_listing(compiled.image, compiled.annotations)
-    outputs = {}
+    outputs: dict[str, bytes | str] = {}
     if args.output:
         refuse_unencodable(compiled, args.machine)
         outputs[args.output] = pack(compiled.image)

@@ -118,6 +118,7 @@ def run(args) -> int:
     if args.json:
         write_atomic(args.json, json.dumps(report, indent=2, sort_keys=True) + "\n")
     if args.outputs:
+        assert result.output_values is not None  # the image has an I/O map (checked above)
         write_atomic(args.outputs, format_outputs_csv(image.outputs, result.output_values))
     if args.ob_words:
         write_atomic(args.ob_words, format_ob_words(result.ob_words))
