@@ -94,7 +94,7 @@ class ServoLayout:
         joint i's cubic a + b n + c n^2 + d n^3: `a0[i]` .. `a3[i]`, or `a[i]` .. `d[i]`),
         `tick` (`q[i]`, `qd[i]`) and `outputs` (`tau[i]`), each in the program's read or
         write order."""
-        bases = {_ELEMENT.match(name).group(1) for name in setpoint if _ELEMENT.match(name)}
+        bases = {m.group(1) for name in setpoint if (m := _ELEMENT.match(name))}
         scheme = next((names for names in COEFFICIENT_SCHEMES if bases <= set(names)),
                       COEFFICIENT_SCHEMES[0])
         where = {name: k for k, name in enumerate(scheme)}
@@ -164,7 +164,7 @@ class ApacController:
     def __call__(self, tick: int, q, qd, setpoint: SetpointState) -> np.ndarray:
         layout = self.layout
         self._check_segment(setpoint)
-        words = []
+        words: list[int] = []
         if setpoint.new_segment:
             sent = np.asarray(setpoint.host_words, dtype=np.uint32)
             words.extend(int(sent[i]) for i in layout.setpoint)
@@ -209,11 +209,11 @@ class ApacController:
         def worst(mask) -> int | None:
             return int(cycles[mask].max()) if mask.any() else None
 
-        every = np.ones_like(first)
+        longest = worst(np.ones_like(first))
         return {
-            "cycles_per_tick": worst(every),
+            "cycles_per_tick": longest,
             "cycles_per_setpoint_tick": worst(first),
             "cycles_per_plain_tick": worst(~first),
             "mean_cycles_per_tick": float(cycles.mean()) if cycles.size else None,
-            "us_per_tick": None if not cycles.size else worst(every) * self.machine.cycle_us,
+            "us_per_tick": None if longest is None else longest * self.machine.cycle_us,
         }

@@ -173,7 +173,7 @@ def _table(setup: dict) -> dict:
 def _interpolate(setup: dict, update, ticks_per_segment: int):
     """Run the tick loop on every segment at once; stack the per-tick outputs."""
     state = _table(setup)
-    rows = {name: [] for name in OUTPUTS}
+    rows: dict[str, list[np.ndarray]] = {name: [] for name in OUTPUTS}
     for n in range(ticks_per_segment):
         for name in OUTPUTS:
             rows[name].append(state[name])
