@@ -66,12 +66,12 @@ class Robot:
     inertia: np.ndarray
     g: float = 9.81
     name: str = field(default="robot")
-    theta: np.ndarray | None = None
-    joints: str | None = None
+    theta: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    joints: str = ""
     convention: str = "standard"
-    viscous: np.ndarray | None = None
-    coulomb: np.ndarray | None = None
-    armature: np.ndarray | None = None
+    viscous: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    coulomb: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    armature: np.ndarray = field(default_factory=lambda: np.zeros(0))
     gravity: np.ndarray | None = None
 
     def __post_init__(self) -> None:
@@ -161,19 +161,19 @@ def puma560() -> Robot:
         (0.15e-3, 0.15e-3, 0.04e-3),
     ]
     return Robot(
-        a=[0.0, 0.4318, 0.0203, 0.0, 0.0, 0.0],
-        alpha=[half_pi, 0.0, -half_pi, half_pi, -half_pi, 0.0],
-        d=[0.67183, 0.0, 0.15005, 0.4318, 0.0, 0.0],
-        m=[0.0, 17.4, 4.8, 0.82, 0.34, 0.09],
-        rbar=[
+        a=np.array([0.0, 0.4318, 0.0203, 0.0, 0.0, 0.0]),
+        alpha=np.array([half_pi, 0.0, -half_pi, half_pi, -half_pi, 0.0]),
+        d=np.array([0.67183, 0.0, 0.15005, 0.4318, 0.0, 0.0]),
+        m=np.array([0.0, 17.4, 4.8, 0.82, 0.34, 0.09]),
+        rbar=np.array([
             (0.0, 0.0, 0.0),
             (-0.3638, 0.006, 0.2275),
             (-0.0203, -0.0141, 0.070),
             (0.0, 0.019, 0.0),
             (0.0, 0.0, 0.0),
             (0.0, 0.0, 0.032),
-        ],
-        inertia=[np.diag(diagonal) for diagonal in inertia_diagonals],
+        ]),
+        inertia=np.array([np.diag(diagonal) for diagonal in inertia_diagonals]),
         g=9.81,
         name="PUMA 560",
     )
@@ -195,7 +195,7 @@ def joint_rows(robot: Robot, **vectors) -> tuple[tuple[int, ...], list[np.ndarra
             )
         arrays.append(array)
     try:
-        arrays = np.broadcast_arrays(*arrays)
+        arrays = list(np.broadcast_arrays(*arrays))
     except ValueError:
         shapes = ", ".join(f"{k} {np.shape(v)}" for k, v in vectors.items())
         raise ApaccError(f"joint vectors do not broadcast: {shapes}") from None
