@@ -20,6 +20,7 @@ import math
 import re
 import tomllib
 from dataclasses import dataclass, field
+from typing import NoReturn, TypedDict
 
 import numpy as np
 
@@ -131,21 +132,24 @@ class Description:
         """The arm as apacc.dynamics computes with it: a `Robot` (DH) or a `Chain`."""
         n = self.n
         zeros = np.zeros(n)
-        common = dict(
+        common = _Inertials(
             m=self.column("mass"), rbar=np.array([link.com for link in self.links]),
             inertia=np.array([link.inertia for link in self.links]),
             viscous=self.column("viscous") if friction else zeros,
             coulomb=self.column("coulomb") if friction else zeros,
             armature=self.column("armature") if armature else zeros,
             name=self.title or self.name)
+        model: Robot | Chain
         if self.convention == "chain":
             model = Chain(rotation=np.array([rpy_matrix(link.rpy) for link in self.links]),
                           origin=np.array([link.xyz for link in self.links]),
                           axis=np.array([link.axis for link in self.links]),
                           joints=self.joints, base_accel=-np.array(self.gravity), **common)
         else:
-            model = Robot(a=self.column("a"), alpha=[link.alpha.value for link in self.links],
-                          d=self.column("d"), theta=[link.theta.value for link in self.links],
+            model = Robot(a=self.column("a"),
+                          alpha=np.array([link.alpha.value for link in self.links]),
+                          d=self.column("d"),
+                          theta=np.array([link.theta.value for link in self.links]),
                           joints=self.joints, convention=self.convention,
                           g=float(np.linalg.norm(self.gravity)),
                           gravity=np.array(self.gravity), **common)
@@ -164,7 +168,7 @@ class Description:
                                        np.array([last.inertia])),
                               self.payload.mass, self.payload.com, self.payload.inertia)
         link = dataclasses.replace(last, mass=float(merged.m[0]),
-                                   com=tuple(float(x) for x in merged.rbar[0]),
+                                   com=float3(merged.rbar[0]),
                                    inertia=tuple(tuple(float(x) for x in row)
                                                  for row in merged.inertia[0]))
         return dataclasses.replace(self, links=self.links[:-1] + (link,), payload=None)
@@ -181,6 +185,18 @@ class Description:
     @classmethod
     def from_dict(cls, data: dict, filename: str = "<description>") -> Description:
         return _build(data, filename)
+
+
+class _Inertials(TypedDict):
+    """The keywords `Robot` and `Chain` share in `Description.robot`."""
+
+    m: np.ndarray
+    rbar: np.ndarray
+    inertia: np.ndarray
+    viscous: np.ndarray
+    coulomb: np.ndarray
+    armature: np.ndarray
+    name: str
 
 
 @dataclass(frozen=True)
@@ -253,7 +269,7 @@ class _Fields:
     def _at(self, key: str) -> str:
         return f"{self.path}.{key}" if self.path else key
 
-    def fail(self, where: str, message: str):
+    def fail(self, where: str, message: str) -> NoReturn:
         raise ApaccError(f"{self.filename}: error: {where}: {message}")
 
     def number(self, key: str, default=None, minimum=None, positive=False):
@@ -309,7 +325,7 @@ class _Fields:
             if length == 0:
                 self.fail(self._at(key), "a joint axis must not be zero")
             out = tuple(x / length for x in out)
-        return out
+        return float3(out)
 
     def inertia(self, key: str, default=None) -> tuple[tuple[float, ...], ...]:
         """A full 3x3 tensor, [Ixx, Iyy, Izz] (principal axes along the frame) or
@@ -323,7 +339,7 @@ class _Fields:
             (len(flat) in (3, 6) and all(_is_number(x) for x in flat))
             or (len(flat) == 3 and all(isinstance(r, list) and len(r) == 3
                                        and all(_is_number(x) for x in r) for r in flat)))
-        if not ok:
+        if flat is None or not ok:
             self.fail(where, "must be [[..], [..], [..]] (3x3), [Ixx, Iyy, Izz] or "
                              "[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]")
         if isinstance(flat[0], list):
@@ -340,6 +356,12 @@ class _Fields:
         if principal[0] < -1e-9 * scale:
             self.fail(where, "the inertia tensor has a negative principal moment")
         return tuple(tuple(float(x) for x in row) for row in tensor)
+
+
+def float3(values) -> tuple[float, float, float]:
+    """Three numbers (a point, a direction) as a tuple of floats; not three: ValueError."""
+    x, y, z = (float(v) for v in values)
+    return x, y, z
 
 
 def _is_number(x) -> bool:

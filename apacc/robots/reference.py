@@ -62,7 +62,7 @@ def check_from_metadata(robot: dict, constants: dict[str, float]) -> RobotCheck:
 def check_from_program(description: Description, input_names, constants: dict[str, float]
                        ) -> RobotCheck:
     """The check of any program against `description` (`apacc verify --robot`)."""
-    families = {_ELEMENT.match(name).group(1) for name in input_names if _ELEMENT.match(name)}
+    families = {m.group(1) for name in input_names if (m := _ELEMENT.match(name))}
     law = "none" if "qdd" in families else "diagonal"
     missing = {"q", "qd"} | ({"qdd"} if law == "none" else {"q_d", "qd_d", "qdd_d"})
     if not missing <= families:
@@ -72,7 +72,7 @@ def check_from_program(description: Description, input_names, constants: dict[st
     kp, kv = _gains(description.n, constants, None, None)
     if law != "none" and (kp is None or kv is None):
         raise ApaccError("verify --robot: the program has no constants named Kp and Kv")
-    names = {_ELEMENT.match(k).group(1) for k in constants if _ELEMENT.match(k)}
+    names = {m.group(1) for k in constants if (m := _ELEMENT.match(k))}
     friction = "sgn" in families or "Fv" in names
     return RobotCheck(description, law, kp, kv, friction, "Ia" in names)
 

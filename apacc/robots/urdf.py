@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from apacc.errors import ApaccError
-from apacc.robots.description import Description, Link, rpy_matrix
+from apacc.robots.description import Description, Link, float3, rpy_matrix
 
 MOVING = {"revolute": "R", "continuous": "R", "prismatic": "P"}
 
@@ -90,7 +90,7 @@ def description_from_urdf(text: str, filename: str, base: str | None = None,
         message = str(e).splitlines()[0] if str(e) else type(e).__name__
         raise ApaccError(f"{filename}: error: not a readable URDF: {message}") from None
     links = {link.name: link for link in robot.links}
-    children = {}
+    children: dict[str, list] = {}
     for joint in robot.joints:
         children.setdefault(joint.parent, []).append(joint)
     base = base or robot.get_root()
@@ -150,10 +150,10 @@ def _link(item: dict, filename: str) -> Link:
     revolute_limits = joint.type != "continuous" and limit is not None
     return Link(
         joint=MOVING[joint.type], name=joint.name, mass=mass,
-        com=tuple(float(x) for x in com),
+        com=float3(com),
         inertia=tuple(tuple(float(x) for x in row) for row in 0.5 * (inertia + inertia.T)),
-        xyz=tuple(float(x) for x in pose[:3, 3]), rpy=_rpy(pose[:3, :3]),
-        axis=tuple(float(x) for x in axis / np.linalg.norm(axis)),
+        xyz=float3(pose[:3, 3]), rpy=_rpy(pose[:3, :3]),
+        axis=float3(axis / np.linalg.norm(axis)),
         q_min=float(limit.lower) if revolute_limits and limit.lower is not None else None,
         q_max=float(limit.upper) if revolute_limits and limit.upper is not None else None,
         qd_max=float(limit.velocity) if limit is not None and limit.velocity else None,
