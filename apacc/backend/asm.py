@@ -460,8 +460,8 @@ def _encode_line(line: _Line, labels: dict, machine: Machine, diag: Diagnostics)
         return 0
     kinds = {part.kind: part for part in line.parts}
     if line.parts[0].kind in _TYPE1:
-        ins = Type1(au=kinds["add"].op if "add" in kinds else None,
-                    mu=kinds["mul"].op if "mul" in kinds else None)
+        ins: Type1 | Type2 = Type1(au=kinds["add"].op if "add" in kinds else None,
+                                   mu=kinds["mul"].op if "mul" in kinds else None)
     else:
         ib = kinds["ib"].register if "ib" in kinds else None
         ob = kinds["ob"].register if "ob" in kinds else None

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -49,7 +50,8 @@ class BlockMap:
             return cls(tuple(image.inputs), tuple(image.outputs))
         try:
             setpoint = blocks[0]
-            tick = blocks[1] if len(blocks) > 1 else {"inputs": [], "outputs": [], "repeat": 0}
+            tick: dict[str, Any] = (blocks[1] if len(blocks) > 1  # JSON from the container
+                                    else {"inputs": [], "outputs": [], "repeat": 0})
             bmap = cls(tuple(setpoint["inputs"]), tuple(setpoint["outputs"]),
                        tuple(tick["inputs"]), tuple(tick["outputs"]), int(tick["repeat"]))
         except (KeyError, TypeError, IndexError, ValueError):

@@ -129,7 +129,8 @@ def program_text(image: Image, title: str, io_labels: tuple[str, str],
 def _init_lines(init: tuple[int, ...]) -> list[str]:
     """Init words as `.data`/`.word` lines: runs of one directive, at most 8 values a line."""
     lines: list[str] = []
-    current, values = "", []
+    current = ""
+    values: list[str] = []
     for word in init:
         directive, text = format_init_word(word)
         if directive != current or len(values) == _INIT_PER_LINE:

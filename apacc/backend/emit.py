@@ -59,7 +59,7 @@ class Layout:
         """Issued words per set point: the set-point block, N ticks, the jump back
         (refresh cycles not counted)."""
         setpoint = self.setpoint_end - self.setpoint + 1
-        if self.tick is None:
+        if self.tick is None or self.tick_end is None:
             return setpoint
         return setpoint + self.repeat * (self.tick_end - self.tick + 1) + 1
 
@@ -113,7 +113,8 @@ def emit_program(program: ProgramSchedule, machine: Machine = APAC,
         metadata["states"] = [{"name": p.name, "register": p.register,
                                "init": None if p.load is None else float(values(p.load))}
                               for p in program.pool.entries if p.what == "state"]
-    image = Image(pm=tuple(pm), init=tuple(p.load for p in program.pool.loads),
+    image = Image(pm=tuple(pm), init=tuple(p.load for p in program.pool.loads
+                                           if p.load is not None),
                   inputs=tuple(io_in), outputs=tuple(io_out), metadata=metadata)
     check_layout(image, layout, machine)
     return image, notes, layout
