@@ -26,6 +26,7 @@ those of the default mode.
 from __future__ import annotations
 
 from collections import OrderedDict
+from collections.abc import Callable
 from functools import partial
 
 import numpy as np
@@ -217,6 +218,7 @@ class _Dataflow:
         step = max(1, _BLOCK // max(1, n))
         for lv, groups in self.levels:
             for kind, sa, sb, sd in groups:
+                fn: Callable[[np.ndarray, np.ndarray], np.ndarray]
                 if ieee:
                     fn = partial(arith.au_add if kind == _ADD else arith.mu_mul, ieee=True)
                 else:

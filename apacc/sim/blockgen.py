@@ -171,7 +171,7 @@ def generate(program: DecodedProgram, machine: Machine, pc: int,
             w.emit(f"f = {au_land[1]}")
         if ib is not None:
             w.emit(f"R[{ib}] = v")
-        if final:
+        if final and isinstance(ins, Type2):  # (final implies a type-2 word)
             info.length = i + 1
             _sequence(w, info, ins, at, wa, wm, machine)
             break

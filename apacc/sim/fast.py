@@ -16,6 +16,7 @@ fault and every end of run is decided by `apacc.sim.reference`.
 from __future__ import annotations
 
 from collections import OrderedDict, deque
+from typing import Any, overload
 
 import numpy as np
 
@@ -35,6 +36,8 @@ _NO_LIMIT = 1 << 62
 class ZeroWord(float):
     """An IB word with exponent field 0 but other bits set: value 0.0, its bits kept for
     an OB transfer."""
+
+    word: int
 
     def __new__(cls, word: int):
         self = super().__new__(cls, 0.0)
@@ -72,7 +75,12 @@ def stream_values(stream: list[int]) -> list:
     return out
 
 
+@overload
+def word_of(value: None) -> None: ...
+@overload
+def word_of(value: float | NonFiniteWord) -> int: ...
 def word_of(value) -> int | None:
+    """The word a register value stands for (None: a register nothing has written)."""
     if value is None:
         return None
     if type(value) is float:
@@ -136,7 +144,8 @@ class FastEngine:
         period = machine.refresh_period
         amax = _NO_LIMIT if max_cycles is None else (
             max_cycles - max_cycles // period if refresh else max_cycles)
-        self.ns = dict(arith.FAST_NAMESPACE)
+        # The generated blocks' globals: the machine's registers and counters by name.
+        self.ns: dict[str, Any] = dict(arith.FAST_NAMESPACE)
         self.ns.update(
             ArithmeticOverflow=ArithmeticOverflow, _R=[None] * machine.registers,
             _S=stream_values(stream), n=len(stream), _out=[], pos=0, F=0.0, A=0,
@@ -188,8 +197,9 @@ class FastEngine:
         ns["NB"] = self.n_out - state.ob_writes % self.n_out if self.n_out else -1
         self.ob_base = state.ob_writes
         self.boundaries = state.boundaries
-        signature = tuple(tuple(None if op is None else Slot(op.dest, op.pc) for op in line)
-                          for line in (state.au_line, state.mu_line))
+        au, mu = (tuple(None if op is None else Slot(op.dest, op.pc) for op in line)
+                  for line in (state.au_line, state.mu_line))
+        signature = (au, mu)
         values = [value_of(op.result) for line in (state.au_line, state.mu_line)
                   for op in line if op is not None]
         return _trampoline(self.block(state.pc, signature), tuple(values))
@@ -254,8 +264,7 @@ class FastEngine:
                     if vars_[j] is not None:
                         line[k] = InFlight(unit, dests[j], word_of(local[vars_[j]]),
                                            self._cycle_of(active - 1 - k), info.pc + j)
-                elif entry[k - i] is not None:
-                    slot = entry[k - i]
+                elif (slot := entry[k - i]) is not None:
                     line[k] = InFlight(unit, slot.dest, word_of(local[f"{prefix}{k - i}"]),
                                        self._cycle_of(active - 1 - k), slot.pc)
         st.pcs = list(ns["STACK"]) + [info.pc + i - (1 if halted else 0)]

@@ -79,9 +79,9 @@ def ib_word_list(ib_words: Sequence) -> list[int]:
         return [int(w) for w in ints]
     values = array.astype(np.float64).ravel()
     with np.errstate(over="ignore", invalid="ignore"):
-        bad = ~np.isfinite(values.astype(np.float32))
-    if bad.any():
-        raise ApaccError(f"IB value {values[np.argmax(bad)]} is not a finite float32")
+        nonfinite = ~np.isfinite(values.astype(np.float32))
+    if nonfinite.any():
+        raise ApaccError(f"IB value {values[np.argmax(nonfinite)]} is not a finite float32")
     return arith.words(values).tolist()
 
 
@@ -114,6 +114,7 @@ def read_inputs_csv(path: str, names: Sequence[str], declared: Sequence[str] = (
         diag.error("no header row: the first line must name the inputs", 1, 1,
                    "expected: " + ",".join(names), source_line=first[1] if first else "")
         diag.raise_if_errors()
+    assert first is not None  # raise_if_errors raised the error above
     header_line = first[1]
     header = _fields(header_line)
     columns = select_columns([name for _, name in header], names, declared)
@@ -203,7 +204,8 @@ def format_outputs_csv(names: Sequence[str], outputs: np.ndarray) -> str:
 
 def format_ob_words(words: Sequence[int]) -> str:
     """One OB word a line: its value (9 significant digits), then the word in hex."""
-    values = arith.values(np.asarray(words, dtype=np.uint32)) if len(words) else []
+    values: np.ndarray | list[float] = (arith.values(np.asarray(words, dtype=np.uint32))
+                                        if len(words) else [])
     return "".join(f"{v:.9g} 0x{w:08x}\n" for v, w in zip(values, words, strict=True))
 
 

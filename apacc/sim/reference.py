@@ -143,7 +143,8 @@ class ReferenceEngine:
 
     # -- the rules -----------------------------------------------------------------------
 
-    def _frozen(self, st: MachineState, kind: str) -> None:
+    def _frozen(self, st: MachineState, kind: str) -> str | None:
+        """A refresh or stall cycle; `cycle`'s result for it (None: the run goes on)."""
         if kind == "refresh":
             st.counters.refresh += 1
         else:
@@ -161,7 +162,7 @@ class ReferenceEngine:
         return word
 
     def _issue(self, st: MachineState, ins: Type1, pc: int):
-        issued = []
+        issued: list[InFlight | None] = []
         for unit, op, fn in (("AU", ins.au, self.add), ("MU", ins.mu, self.mul)):
             if op is None:
                 issued.append(None)
@@ -180,7 +181,7 @@ class ReferenceEngine:
                 st.counters.mu_issues += 1
         return tuple(issued)
 
-    def _condition(self, st: MachineState, cond: int) -> bool:
+    def _condition(self, st: MachineState, cond: Cond) -> bool:
         m = self.machine
         if cond == Cond.ALWAYS:
             return True

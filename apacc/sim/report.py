@@ -61,7 +61,7 @@ def _rates(suffix: str, au: int, mu: int, cycles: int, machine: Machine) -> dict
 
 def _steady_state(run, machine: Machine) -> dict:
     b = run.boundaries
-    out = {"setpoints": len(b)}
+    out: dict[str, float | None] = {"setpoints": len(b)}
     if not b:
         cycles = refresh = au = mu = None
     elif len(b) == 1:

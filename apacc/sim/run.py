@@ -137,7 +137,7 @@ def _result(image, machine, state, end, host, refresh, ieee, engine) -> SimRun:
 
 
 def _observers(program, machine, trace, vcd) -> list:
-    out = []
+    out: list[TraceWriter | VcdWriter] = []
     if trace is not None:
         out.append(TraceWriter(program, machine, trace))
     if vcd is not None:
