@@ -31,6 +31,7 @@ def parse(text: str, filename: str = "<source>") -> ast.Module:
     diags = Diagnostics(filename, text)
     module = parse_into(text, diags)
     raise_if_errors(diags)
+    assert module is not None  # None only after an error, raised above
     return module
 
 

@@ -68,8 +68,10 @@ def lower_source(text: str, filename: str = "<source>", *,
     diags = Diagnostics(filename, text)
     module = parse_into(text, diags)
     raise_if_errors(diags)
+    assert module is not None  # None only after an error, raised above
     program = lower_program(module, diags, defines=defines, fold=fold, machine=machine)
     raise_if_errors(diags)
+    assert program is not None  # None only after an error, raised above
     return Lowered(program, diags, hashlib.sha256(text.encode()).hexdigest())
 
 

@@ -105,20 +105,20 @@ def _lex(text: str, diags: Diagnostics) -> list[Token]:
                     if lines_of_code > MAX_STATEMENTS:
                         diags.error(f"the source has more than {MAX_STATEMENTS} lines of code "
                                     "(docs/isa.md, 'Limits'); the PM holds 1,024 words",
-                                    tok.line + line - 1, 1)
+                                    _placed(tok.line) + line - 1, 1)
                         return []
                 tokens.append(_shifted(tok, start, line, col) if start else tok)
                 if len(tokens) > MAX_TOKENS:
                     diags.error(f"the source has more than {MAX_TOKENS} tokens (docs/isa.md, "
-                                "'Limits')", tok.line + line - 1, 1)
+                                "'Limits')", _placed(tok.line) + line - 1, 1)
                     return []
             return tokens
         except UnexpectedCharacters as e:
-            ch = piece[e.pos_in_stream]
+            ch = piece[_placed(e.pos_in_stream)]
             at_line = e.line + line - 1
             at_col = e.column + col - 1 if e.line == 1 else e.column
             diags.error(f"unexpected character {ch!r}", at_line, at_col, hint=_char_hint(ch))
-            start += e.pos_in_stream + 1
+            start += _placed(e.pos_in_stream) + 1
             line, col = at_line, at_col + 1
     diags.error(f"more than {MAX_LEX_ERRORS} unexpected characters; the rest of the file "
                 "is not read", line, col)
@@ -129,10 +129,19 @@ def _shifted(tok: Token, start: int, line: int, col: int) -> Token:
     """`tok`, lexed from text[start:] (which begins at `line`:`col`), placed in the text."""
     first = tok.line == 1
     end_first = tok.end_line == 1
-    return Token(tok.type, tok.value, tok.start_pos + start, tok.line + line - 1,
-                 tok.column + col - 1 if first else tok.column, tok.end_line + line - 1,
-                 tok.end_column + col - 1 if end_first else tok.end_column,
-                 tok.end_pos + start)
+    column, end_column = _placed(tok.column), _placed(tok.end_column)
+    return Token(tok.type, tok.value, _placed(tok.start_pos) + start,
+                 _placed(tok.line) + line - 1, column + col - 1 if first else column,
+                 _placed(tok.end_line) + line - 1,
+                 end_column + col - 1 if end_first else end_column,
+                 _placed(tok.end_pos) + start)
+
+
+def _placed(field: int | None) -> int:
+    """A position field of a token the lexer made: lark types them Optional (a Token can be
+    built without a position), the lexer sets every one."""
+    assert field is not None
+    return field
 
 
 def _char_hint(ch: str) -> str:
@@ -163,8 +172,8 @@ def _indent(tokens: list[Token], diags: Diagnostics) -> tuple[list[Token], list[
 
     levels = [(0, False)]
     for k, tok in enumerate(tokens):
-        if k == 0 and tok.type != "_NL" and tok.column > 1:
-            levels.append((tok.column - 1, True))
+        if k == 0 and tok.type != "_NL" and _placed(tok.column) > 1:
+            levels.append((_placed(tok.column) - 1, True))
             put(Token.new_borrow_pos("_INDENT", "", tok))
         if tok.type != "_NL":
             put(tok)
@@ -190,7 +199,7 @@ def _indent(tokens: list[Token], diags: Diagnostics) -> tuple[list[Token], list[
                 put(_marker("_DEDENT", tok))
         if indent != levels[-1][0]:
             diags.error("unindent does not match any outer indentation level",
-                        tok.end_line, tok.end_column)
+                        _placed(tok.end_line), _placed(tok.end_column))
             levels.append((indent, False))
     for _, opened in levels[1:]:
         if opened:
@@ -219,7 +228,7 @@ def _parse_tokens(tokens: list[Token], opens: list[Token | None], bad_lines: set
     while k < len(tokens):
         tok = tokens[k]
         if diags.full:
-            diags.stop(tok.line)
+            diags.stop(_placed(tok.line))
             return None
         try:
             parser.feed_token(tok)
@@ -297,7 +306,7 @@ def _report(expected_names: set[str], tok: Token, prev: Token | None,
             open_bracket: Token | None, diags: Diagnostics) -> None:
     found = _describe_token(tok)
     if tok.type == "_INDENT":
-        diags.error("unexpected indentation", tok.line, tok.column,
+        diags.error("unexpected indentation", _placed(tok.line), _placed(tok.column),
                     hint="a block is indented only after a line that ends in ':'")
         return
     expected = _describe_expected(expected_names)
@@ -312,7 +321,7 @@ def _report(expected_names: set[str], tok: Token, prev: Token | None,
     line, col = tok.line or 1, tok.column or 1
     width = max(1, len(tok.value)) if tok.type not in ("_NL", "$END") else 1
     if tok.type in ("_NL", "$END", "_DEDENT") and prev is not None:
-        line, col, width = prev.end_line, prev.end_column, 1
+        line, col, width = _placed(prev.end_line), _placed(prev.end_column), 1
     diags.error(f"expected {expected}, found {found}", line, col, hint=hint, width=width)
 
 
@@ -362,7 +371,8 @@ def _at(meta) -> ast.Pos:
 
 
 def _tok(tok: Token) -> ast.Pos:
-    return ast.Pos(tok.line, tok.column, tok.end_line, tok.end_column)
+    return ast.Pos(_placed(tok.line), _placed(tok.column), _placed(tok.end_line),
+                   _placed(tok.end_column))
 
 
 def _short(tok: Token) -> str:
@@ -453,16 +463,16 @@ class _ToAst:
         return tuple(children)
 
     def add(self, meta, children):
-        return ast.Binary("+", *children, pos=_at(meta))
+        return ast.Binary("+", children[0], children[1], pos=_at(meta))
 
     def sub(self, meta, children):
-        return ast.Binary("-", *children, pos=_at(meta))
+        return ast.Binary("-", children[0], children[1], pos=_at(meta))
 
     def mul(self, meta, children):
-        return ast.Binary("*", *children, pos=_at(meta))
+        return ast.Binary("*", children[0], children[1], pos=_at(meta))
 
     def div(self, meta, children):
-        return ast.Binary("/", *children, pos=_at(meta))
+        return ast.Binary("/", children[0], children[1], pos=_at(meta))
 
     def neg(self, meta, children):
         return ast.Neg(children[0], pos=_at(meta))
@@ -532,7 +542,9 @@ def to_ast(tree: lark.Tree, diags: Diagnostics) -> ast.Module | None:
         method = getattr(builder, str(node.data), None)
         value = method(node.meta, built) if method else lark.Tree(node.data, built, node.meta)
         results.append((value, depth))
-    return results[0][0]
+    module = results[0][0]
+    assert isinstance(module, ast.Module)  # made by the builder's start()
+    return module
 
 
 def _binding(cls, meta, children):

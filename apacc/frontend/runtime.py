@@ -24,6 +24,8 @@ from __future__ import annotations
 
 from dataclasses import fields, is_dataclass
 
+import networkx as nx
+
 from apacc.frontend import algebra, ast
 from apacc.frontend.algebra import SCALAR, TypeMismatch, Value
 from apacc.frontend.consteval import Known
@@ -60,7 +62,7 @@ class BlockEmitter(IREmitter):
 
     def __init__(self, filename: str, fold: bool):
         super().__init__(filename, fold)
-        self.graphs: dict[str, object] = {}
+        self.graphs: dict[str, nx.DiGraph] = {}
 
     def switch(self, block: str) -> None:
         self.graph = self.graphs.setdefault(block, new_graph())
@@ -73,6 +75,8 @@ class BlockEmitter(IREmitter):
 
 class RuntimeElaborator(Elaborator):
     """The semantic walk of a program with runtime blocks (see the module docstring)."""
+
+    emit: BlockEmitter
 
     def __init__(self, diags, emit: BlockEmitter, defines, machine: Machine):
         super().__init__(diags, emit, defines)
@@ -116,8 +120,8 @@ class RuntimeElaborator(Elaborator):
         tick = self.emit.graphs.get(TICK)
         unread = set()
         for (block, name), node in self.reads.items():
-            if block == TICK and name.startswith(state_name(HOLD_PREFIX)) and \
-                    not tick.out_degree(node):
+            if block == TICK and tick is not None and \
+                    name.startswith(state_name(HOLD_PREFIX)) and not tick.out_degree(node):
                 tick.remove_node(node)
                 unread.add(name)
         setpoint = self.emit.graphs[SETPOINT]
@@ -242,6 +246,7 @@ class RuntimeElaborator(Elaborator):
 
     def _close(self) -> None:
         """The end of a block: outputs checked and written, updates landed."""
+        assert self.current is not None  # the block _open began
         for sym in self.block_outputs:
             missing = [k for k in sym.keys() if k not in sym.where]
             if missing and not sym.broken:
@@ -254,6 +259,7 @@ class RuntimeElaborator(Elaborator):
         for sym in self.block_outputs:
             for k in sym.keys():
                 v = sym.value if k is None else sym.elements[k]
+                assert isinstance(v, Value)  # no errors: every output element has a value
                 self.emit.output(sym.element_name(k), v.items[0], sym.where[k], sym.labels[k])
         for sym, k, item, pos, label in self.updates.values():
             name = state_name(sym.element_name(k))
@@ -301,11 +307,12 @@ class RuntimeElaborator(Elaborator):
             self.error(e.pos, f"the initial value of state {name} must be a scalar, "
                        f"not a {kind}", hint="a state is a scalar register")
             return None
-        if not v.known:
+        item = v.items[0]  # the scalar's one item
+        if not isinstance(item, Known):
             self.error(e.pos, f"the initial value of state {name} is not known at compile "
                        "time", hint="the prologue loads it once, before the first set point")
             return None
-        return v.items[0].value
+        return item.value
 
     def state_read(self, sym: Symbol, k: int | None) -> Value:
         """The value of a state element at the start of the current block."""
@@ -317,6 +324,7 @@ class RuntimeElaborator(Elaborator):
         return algebra.scalar(self._state_input(state_name(name)))
 
     def _state_input(self, name: str) -> int:
+        assert self.current is not None  # states are read inside a block (state_read)
         key = (self.current, name)
         if key not in self.reads:
             self.reads[key] = self.emit.input(name)
@@ -372,6 +380,7 @@ class RuntimeElaborator(Elaborator):
         keys, shown, label = self.target(s, scope, ":=")
         v = self.expr(s.value, scope)
         if isinstance(v, FamilyRef):
+            assert v.symbol.range is not None  # a FamilyRef names a family
             self.error(s.value.pos, f"{v.symbol.name} is a family and cannot be a state's "
                        "value", hint=f"update one element from one element, e.g. "
                                      f"{v.symbol.name}[{v.symbol.range[0]}]")
@@ -398,7 +407,7 @@ class RuntimeElaborator(Elaborator):
         error."""
         if sym is None:
             states = [n for n in self.globals.visible()
-                      if self.globals.lookup(n).kind == "state"]
+                      if (found := self.globals.lookup(n)) is not None and found.kind == "state"]
             self.error(s.pos, f"'{s.name}' is not declared",
                        hint=nearest(s.name, states) or f"declare it first: state {s.name} = 0")
             return None
@@ -423,13 +432,15 @@ class RuntimeElaborator(Elaborator):
         if sym.family != (keys is not None):
             self.error(s.pos, f"{sym.name} is a state family; update one element" if sym.family
                        else f"{sym.name} is not a family and cannot be indexed",
-                       hint=f"e.g. {sym.name}[{sym.range[0]}] := ..." if sym.family else "")
+                       hint=f"e.g. {sym.name}[{sym.range[0]}] := ..."
+                       if sym.range is not None else "")
             return None
         if keys is None:
             return (None,)
         if len(keys) != 1:
             self.error(s.pos, f"{sym.name} takes one index, got {len(keys)}")
             return None
-        if keys[0] is None or not self._in_range(sym, keys[0], s.indices[0].pos):
+        if keys[0] is None or s.indices is None or \
+                not self._in_range(sym, keys[0], s.indices[0].pos):
             return None
         return (keys[0],)

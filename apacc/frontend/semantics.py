@@ -232,6 +232,7 @@ class Elaborator:
             self.const_table(s, sym, overrides)
             self.declare(scope, sym)
             return
+        assert sym.range is not None  # family_range set it (not broken)
         lo, hi = sym.range
         if not isinstance(s.value, ast.Tuple):
             self.error(s.value.pos, f"const {s.name}[{lo}..{hi}] takes a list of values",
@@ -275,6 +276,7 @@ class Elaborator:
     def const_table(self, s: ast.ConstDecl, sym: Symbol, overrides) -> None:
         """The elements of a 2-D const family `K[1..n, 1..m] = ((row 1), ..., (row n))`,
         keyed (i, j) and named `K[i, j]`; every element has the type of the first."""
+        assert sym.range is not None and sym.cols is not None  # a 2-D family
         (lo, hi), (lo2, hi2) = sym.range, sym.cols
         shape = f"{s.name}[{lo}..{hi}, {lo2}..{hi2}]"
         rows: tuple = ()
@@ -327,7 +329,7 @@ class Elaborator:
     def named_value(name: str, v: Value) -> Value:
         """A const's value as Knowns named after it (`rbar[2].x`)."""
         return Value(v.type, tuple(
-            item if item.structural
+            item if not isinstance(item, Known) or item.structural
             else consteval.named(item.value, algebra.component_name(name, v.type, j))
             for j, item in enumerate(v.items)))
 
@@ -405,11 +407,12 @@ class Elaborator:
         keys, _, label = self.target(s, scope, "=")
         v = self.expr(s.value, scope)
         if isinstance(v, FamilyRef):
+            assert v.symbol.range is not None  # a FamilyRef names a family
             self.error(s.value.pos, f"{v.symbol.name} is a family and cannot be assigned whole",
                        hint=f"assign one element, e.g. {v.symbol.name}[{v.symbol.range[0]}]")
             v = POISON
         sym = scope.lookup(s.name)
-        if s.indices is None:
+        if keys is None:  # no indices
             self._assign_name(s, scope, sym, v, label)
         else:
             self._assign_element(s, scope, sym, keys, v, label)
@@ -452,7 +455,7 @@ class Elaborator:
             self.error(s.pos, f"{sym.name} takes one index, got {len(keys)}")
             return
         k = keys[0]
-        if k is None:
+        if k is None or s.indices is None:
             return
         if not self._in_range(sym, k, s.indices[0].pos):
             return
@@ -492,7 +495,7 @@ class Elaborator:
         }
         if sym.kind in hints:
             self.error(s.pos, f"cannot assign to {KIND[sym.kind]} {shown}", hint=hints[sym.kind])
-        elif sym.family:
+        elif sym.range is not None:
             self.error(s.pos, f"{sym.name} is a family; assign one element",
                        hint=f"e.g. {sym.name}[{sym.range[0]}] = ...")
         elif s.indices is not None:
@@ -542,12 +545,13 @@ class Elaborator:
         for e, v in zip(exprs, out, strict=True):
             if isinstance(v, FamilyRef):
                 sym = v.symbol
+                assert sym.range is not None  # a FamilyRef names a family
                 self.error(e.pos, f"{sym.name} is a family {sym.declared()}; index it",
                            hint=f"e.g. {sym.name}[{sym.range[0]}]")
             ok = ok and isinstance(v, Value)
         if not ok:
             raise Quiet
-        return out
+        return [v for v in out if isinstance(v, Value)]  # all of them
 
     def integer(self, e: ast.Expr, scope: Scope) -> int | None:
         """A compile-time integer (index, bound), or None after reporting why not."""
@@ -626,8 +630,9 @@ class Elaborator:
     def index(self, e: ast.Index, base: ast.Expr, indices: tuple[ast.Expr, ...],
               scope: Scope) -> Value:
         b = self.expr(base, scope)
-        keys = [self.integer(i, scope) for i in indices]
-        if isinstance(b, Poison) or None in keys:
+        found = [self.integer(i, scope) for i in indices]
+        keys = [k for k in found if k is not None]
+        if isinstance(b, Poison) or len(keys) < len(found):
             raise Quiet
         if isinstance(b, FamilyRef):
             return self.element(b.symbol, keys, indices, e)
@@ -640,6 +645,7 @@ class Elaborator:
         raise TypeMismatch(f"a {b.type} takes one or two indices, got {len(keys)}")
 
     def _in_range(self, sym: Symbol, k: int, pos: ast.Pos) -> bool:
+        assert sym.range is not None  # indexed: a family
         lo, hi = sym.range
         if lo <= k <= hi:
             return True
@@ -669,6 +675,7 @@ class Elaborator:
     def table_element(self, sym: Symbol, keys: list[int],
                       indices: tuple[ast.Expr, ...]) -> Value:
         """`K[i, j]` of a 2-D const family."""
+        assert sym.range is not None and sym.cols is not None  # a 2-D family
         if len(keys) != 2:
             raise TypeMismatch(f"{sym.name} is a 2-D family {sym.declared()} and takes two "
                                f"indices, got {len(keys)}",
@@ -678,8 +685,9 @@ class Elaborator:
                 self.error(index.pos, f"index {k} is out of range for {sym.declared()}",
                            hint=f"{sym.name} is declared at line {sym.pos.line}")
                 raise Quiet
-        sym.used.add(tuple(keys))
-        v = sym.elements[tuple(keys)]
+        i, j = keys
+        sym.used.add((i, j))
+        v = sym.elements[(i, j)]
         if isinstance(v, Poison):
             raise Quiet
         return v
@@ -700,7 +708,7 @@ class Elaborator:
         if e.var in BUILTINS or scope.clash(e.var) is not None:
             self.declare(Scope(scope), Symbol(e.var, "loop", e.pos))
             raise Quiet
-        total = None
+        total: Value | None = None
         for i in range(lo, hi + 1):
             self.steps += 1
             if self.steps > MAX_STEPS:
@@ -712,6 +720,7 @@ class Elaborator:
                                           value=algebra.scalar(consteval.literal(i)))
             (term,) = self.values(inner, e.body)
             total = term if total is None else algebra.add(self.scalars, total, term)
+        assert total is not None  # lo <= hi: one term at least
         return total
 
     def call(self, e: ast.Call, scope: Scope) -> Value:
@@ -742,7 +751,8 @@ class Elaborator:
             if e.func in ("cross", "dot"):
                 return getattr(algebra, e.func)(self.scalars, *args)
             return getattr(algebra, e.func)(*args)
-        functions = [n for n in scope.visible() if scope.lookup(n).kind == "function"]
+        functions = [n for n in scope.visible()
+                     if (found := scope.lookup(n)) is not None and found.kind == "function"]
         self.error(e.pos, f"undefined function '{e.func}'",
                    hint=nearest(e.func, functions + list(COMPILE_TIME) + list(ALGEBRA)))
         raise Quiet
@@ -767,6 +777,7 @@ class Elaborator:
     def inline(self, sym: Symbol, e: ast.Call, scope: Scope) -> Value:
         """Evaluate a call of a `def` by evaluating its body with the arguments bound."""
         d = sym.definition
+        assert d is not None  # a function symbol carries its def
         sym.used.add(None)
         self._arity(e, d.name, len(d.params),
                     hint=f"def {d.name}({', '.join(d.params)}) is at line {d.pos.line}")
@@ -847,4 +858,5 @@ class Elaborator:
                 continue
             for k in sym.keys():
                 v = sym.value if k is None else sym.elements[k]
+                assert isinstance(v, Value)  # no errors: every output element has a value
                 self.emit.output(sym.element_name(k), v.items[0], sym.where[k], sym.labels[k])

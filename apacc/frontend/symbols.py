@@ -36,9 +36,9 @@ class Symbol:
     type: str | None = None
     range: tuple[int, int] | None = None
     value: Value | FamilyRef | Poison | None = None
-    elements: dict[int, Value | Poison] = field(default_factory=dict)
-    where: dict[int | None, ast.Pos] = field(default_factory=dict)
-    used: set[int | None] = field(default_factory=set)
+    elements: dict[int | tuple[int, int], Value | Poison] = field(default_factory=dict)
+    where: dict[int | tuple[int, int] | None, ast.Pos] = field(default_factory=dict)
+    used: set[int | tuple[int, int] | None] = field(default_factory=set)
     definition: ast.Def | None = None
     labels: dict[int | None, str] = field(default_factory=dict)
     broken: bool = False  # its declaration had an error: uses report nothing more
