@@ -214,6 +214,7 @@ def evaluate_blocks(program: BlockProgram, setpoint_inputs: Mapping[str, np.ndar
         tick = program.tick
         rows: dict[str, list] = {n: [] for n in (tick.outputs() if tick else ())}
         for n in range(program.ticks):
+            assert tick is not None  # ticks > 0: the program has a tick block
             given = {name: _column(tick_inputs or {}, name, TICK)[k, n]
                      for name in tick.inputs()}
             if trace is not None:

@@ -21,6 +21,7 @@ constants plain text (opaque ones dashed), add and mul circles labelled + and *.
 from __future__ import annotations
 
 import re
+from typing import TypedDict
 
 import networkx as nx
 
@@ -134,6 +135,17 @@ def read_text(text: str, filename: str = "<ir>") -> nx.DiGraph:
     return g
 
 
+class _Attrs(TypedDict):
+    """A node's attributes as the dump writes them (docs/ir.md)."""
+
+    op: str
+    args: tuple[int, ...]
+    name: str | None
+    value: float | None
+    span: ir.Span | None
+    opaque: bool
+
+
 def _read_node(g: nx.DiGraph, line: str) -> None:
     m = _LINE.fullmatch(line.rstrip())
     if not m:
@@ -147,17 +159,18 @@ def _read_node(g: nx.DiGraph, line: str) -> None:
     if m.group(4):
         at = (int(m.group(5)), int(m.group(6)))
         span = ir.Span(m.group(4), *at, *at, m.group(7) or "")
-    d = {"op": op, "args": (), "name": None, "value": None, "span": span, "opaque": False}
+    d: _Attrs = {"op": op, "args": (), "name": None, "value": None, "span": span,
+                 "opaque": False}
     if op == "const":
         c = _CONST.fullmatch(rest)
         if not c:
             raise ValueError(f"expected `const VALUE [opaque] [(name)]`, got {rest.strip()!r}")
-        d.update(value=float(c.group(1)), opaque=bool(c.group(2)), name=c.group(3))
+        d.update({"value": float(c.group(1)), "opaque": bool(c.group(2)), "name": c.group(3)})
     elif op in ("input", "output"):
         c = _NAMED.fullmatch(rest)
         if not c or (op == "output") != (c.group(2) is not None):
             raise ValueError(f"expected `{op} \"name\"" + (" %N`" if op == "output" else "`"))
-        d.update(name=c.group(1), args=(int(c.group(2)),) if c.group(2) else ())
+        d.update({"name": c.group(1), "args": (int(c.group(2)),) if c.group(2) else ()})
     else:
         c = _ARGS.fullmatch(rest)
         d["args"] = tuple(int(a) for a in c.groups() if a is not None) if c else ()

@@ -49,7 +49,7 @@ class Span:
 
 def new_graph() -> nx.DiGraph:
     """An empty IR graph."""
-    g = nx.DiGraph()
+    g: nx.DiGraph = nx.DiGraph()
     g.graph["next_id"] = 0
     return g
 

@@ -26,6 +26,7 @@ from collections.abc import Callable, Mapping
 
 import networkx as nx
 import numpy as np
+from numpy.typing import ArrayLike
 
 from apacc.ir import graph as ir
 from apacc.ir.passes.lib.rewrite import Rewriter, remove_dead
@@ -102,7 +103,7 @@ def _instantiate(rw: Rewriter, arg: int, span: ir.Span | None) -> dict[str, int]
     return {name: env[name] for name in SINCOS.outputs}
 
 
-Evaluator = Callable[[nx.DiGraph, Mapping[str, np.ndarray]], dict[str, np.ndarray]]
+Evaluator = Callable[[nx.DiGraph, Mapping[str, ArrayLike]], dict[str, np.ndarray]]
 SinCos = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
 
 
@@ -112,7 +113,7 @@ def evaluate_cut(g: nx.DiGraph, inputs: Mapping[str, np.ndarray], evaluate: Eval
     in for each cut; the cut outputs are left out of the result.  `fill` is what the cut
     inputs hold before their first round."""
     table = cuts(g)
-    given = dict(inputs)
+    given: dict[str, ArrayLike] = dict(inputs)  # the cut inputs start as `fill`
     for _, halves in table.values():
         for n in halves.values():
             given[g.nodes[n]["name"]] = fill

@@ -33,7 +33,7 @@ def sum_root_of(g: nx.DiGraph, n: int) -> int | None:
 def reader_roots(g: nx.DiGraph, x: int) -> list[int] | None:
     """The sums reading x (or its negation) inside their terms, in id order, or None if
     some reader is not a sum's term."""
-    roots = set()
+    roots: set[int] = set()
     readers = list(g.successors(x))
     for u in readers:
         if ir.op(g, u) == "neg":
@@ -42,7 +42,10 @@ def reader_roots(g: nx.DiGraph, x: int) -> list[int] | None:
         root = u if ir.op(g, u) == "add" else sum_root_of(g, u)
         if root is None:
             return None
-        roots.add(sum_root_of(g, root) if ir.op(g, root) != "add" else root)
+        top = sum_root_of(g, root) if ir.op(g, root) != "add" else root
+        if top is None:
+            return None
+        roots.add(top)
     return sorted(roots)
 
 

@@ -41,8 +41,10 @@ class FactorCommonTerms:
         shared = shared_pairs(g, roots, self.expand_limit) if self.anticipate else {}
 
         def weight(h: nx.DiGraph, n: int) -> float:
-            return 1.0 / shared.get(tuple(sorted(ir.args(h, n))), 1) if ir.op(h, n) == "mul" \
-                else 1.0
+            if ir.op(h, n) != "mul":
+                return 1.0
+            a, b = sorted(ir.args(h, n))
+            return 1.0 / shared.get((a, b), 1)
 
         for n in roots:
             if n not in g or ir.op(g, n) != "add" or is_interior_add(g, n):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -11,7 +12,8 @@ import networkx as nx
 from apacc.ir import graph as ir
 from apacc.ir.passes.lib.rewrite import Rewriter, known, remove_dead
 
-_EVAL = {"add": lambda a, b: a + b, "mul": lambda a, b: a * b, "neg": lambda a: -a}
+_EVAL: dict[str, Callable[..., float]] = {
+    "add": lambda a, b: a + b, "mul": lambda a, b: a * b, "neg": lambda a: -a}
 
 
 @dataclass(frozen=True)

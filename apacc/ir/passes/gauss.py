@@ -135,7 +135,7 @@ def _by_angle(quartets: list[Quartet]) -> dict[tuple[int, int], list[Quartet]]:
     angles: dict[tuple[int, int], list[Quartet]] = defaultdict(list)
     used: dict[tuple[int, int], set[Slot]] = defaultdict(set)
     for q in quartets:
-        for angle in (tuple(sorted((q.a, q.b))), tuple(sorted((q.x, q.y)))):
+        for angle in ((min(q.a, q.b), max(q.a, q.b)), (min(q.x, q.y), max(q.x, q.y))):
             if used[angle].isdisjoint(q.slots):
                 used[angle].update(q.slots)
                 angles[angle].append(q.seen_as(angle))

@@ -101,7 +101,9 @@ class _SignRebuild:
 
     def _sum(self, n: int) -> tuple[int, int]:
         span = self.g.nodes[n]["span"]
-        pos, negs, free = [], [], []
+        pos: list[int] = []
+        negs: list[int] = []
+        free: list[tuple[int, int, bool]] = []
         for leaf in sum_leaves(self.g, n):
             m, s = self.rep[leaf.node]
             exclusive = leaf.exclusive and self.owner.get(m) == leaf.node

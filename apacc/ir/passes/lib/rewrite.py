@@ -168,7 +168,7 @@ def copy_leaf(rw: Rewriter, d: dict) -> int:
 def dead_from(g: nx.DiGraph, roots: Iterable[int]) -> list[int]:
     """The nodes that are dead once nothing reads `roots`: each root without readers
     (inputs and outputs excepted) and, recursively, operands only dead nodes read."""
-    readers = {}
+    readers: dict[int, int] = {}
     dead: list[int] = []
     stack = [r for r in roots if r in g]
     seen = set()

@@ -250,8 +250,8 @@ class Polarity:
 
         g = self.g
         model = cp_model.CpModel()
-        p = {n: model.NewBoolVar(f"p{n}") for n in self.flip}
-        need = {n: model.NewBoolVar(f"need{n}") for n in self.nodes
+        p = {n: model.new_bool_var(f"p{n}") for n in self.flip}
+        need = {n: model.new_bool_var(f"need{n}") for n in self.nodes
                 if ir.op(g, n) in ("add", "mul", "input")}
 
         def sign(n: int):
@@ -266,34 +266,34 @@ class Polarity:
                     if a not in need:
                         continue
                     if s > 0:
-                        model.Add(need[a] >= pv - sign(a))
-                        model.Add(need[a] >= sign(a) - pv)
+                        model.add(need[a] >= pv - sign(a))
+                        model.add(need[a] >= sign(a) - pv)
                     else:
-                        model.Add(need[a] >= 1 - pv - sign(a))
-                        model.Add(need[a] >= pv + sign(a) - 1)
+                        model.add(need[a] >= 1 - pv - sign(a))
+                        model.add(need[a] >= pv + sign(a) - 1)
             elif kind == "mul" and all(a in need for a, _ in ops):
-                t = model.NewBoolVar(f"t{v}")
-                k = model.NewIntVar(0, 2, f"k{v}")
+                t = model.new_bool_var(f"t{v}")
+                k = model.new_int_var(0, 2, f"k{v}")
                 parity = sum(1 for _, s in ops if s < 0) % 2
-                model.Add(sign(v) + sum(sign(a) for a, _ in ops) + parity == 2 * k + t)
-                model.Add(sum(need[a] for a, _ in ops) >= t)
-        model.Minimize(sum(need.values()))
+                model.add(sign(v) + sum(sign(a) for a, _ in ops) + parity == 2 * k + t)
+                model.add(sum(need[a] for a, _ in ops) >= t)
+        model.minimize(sum(need.values()))
         for n, var in p.items():
-            model.AddHint(var, self.flip[n])
+            model.add_hint(var, self.flip[n])
         solver = cp_model.CpSolver()
         solver.parameters.num_workers = 1
         solver.parameters.random_seed = seed
         solver.parameters.max_deterministic_time = time_limit
-        status = solver.Solve(model)
+        status = solver.solve(model)
         if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
             return False
         before = self.cost()
         old_flip, old_choice = dict(self.flip), dict(self.choice)
         for n, var in p.items():
-            self.flip[n] = solver.Value(var)
+            self.flip[n] = solver.value(var)
         for n in self.choice:
             for i, (a, _) in enumerate(self.operands[n]):
-                if a in need and solver.Value(need[a]):
+                if a in need and solver.value(need[a]):
                     self.choice[n] = i
         self.recount()
         if self.cost() < before:

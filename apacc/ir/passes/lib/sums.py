@@ -26,7 +26,7 @@ def shared_pairs(g: nx.DiGraph, roots: list[int], limit: int) -> dict[tuple[int,
     with how many: a rebuild that creates one is charged only its share."""
     count: Counter = Counter()
     for n in roots:
-        pairs = set()
+        pairs: set[tuple[int, int]] = set()
         for _, factors in _terms(g, n, "expand", limit):
             pairs.update((a, b) for i, a in enumerate(factors) for b in factors[i + 1:])
         count.update(pairs)
@@ -122,7 +122,7 @@ def _candidates(terms: list[Term], coef_first: bool) -> list[tuple[int, str, obj
     before nodes with `coef_first`, else after at equal count)."""
     atoms = Counter(a for _, f in terms for a in set(f))
     coefs = Counter(abs(c) for c, _ in terms if abs(c) != 1.0)
-    found = [(-k, "atom", a) for a, k in atoms.items() if k >= 2]
+    found: list[tuple[int, str, object]] = [(-k, "atom", a) for a, k in atoms.items() if k >= 2]
     found += [(-k, "coef", c) for c, k in coefs.items() if k >= 2]
     if coef_first:
         return sorted(found, key=lambda t: (t[1] != "coef", t[0], t[2]))
@@ -147,11 +147,13 @@ def build_sum(rw: Rewriter, terms: list[Term], span, pick: int = 0,
         return signed_sum(rw, [build_term(rw, t, span) for t in terms], span)
     _, kind, factor = candidates[min(pick, len(candidates) - 1)]
     if kind == "atom":
+        assert isinstance(factor, int)  # a node
         group = [(c, _without(f, factor)) for c, f in terms if factor in f]
         rest = [t for t in terms if factor not in t[1]]
         inner, sign = build_sum(rw, group, span, coef_first=coef_first)
         part = _times(rw, factor, inner, sign, span)
     else:
+        assert isinstance(factor, int | float)  # a coefficient
         group = [(c / factor, f) for c, f in terms if abs(c) == factor]
         rest = [t for t in terms if abs(t[0]) != factor]
         inner, sign = build_sum(rw, group, span, coef_first=coef_first)
@@ -174,7 +176,8 @@ def signed_sum(rw: Rewriter, parts: list[tuple[int, int]], span) -> tuple[int, i
     taking their sign for free; a difference and its negation are built as one node
     (the orientation whose positive side holds the lowest id) with opposite signs."""
     g = rw.g
-    pos, negs = [], []
+    pos: list[int] = []
+    negs: list[int] = []
     for node, sign in parts:
         if known(g, node) == 0.0:
             continue
