@@ -111,7 +111,7 @@ def sharable_pairs(g: nx.DiGraph) -> int:
         depends[n] = bit.get(n, 0)
         for a in g.nodes[n]["args"]:
             depends[n] |= depends[a]
-    free = nx.Graph()
+    free: nx.Graph = nx.Graph()
     for o in ir.outputs(g):
         for i in inputs:
             if not depends[o] & bit[i]:

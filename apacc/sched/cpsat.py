@@ -63,15 +63,16 @@ def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None
         searches = list(pool.map(lambda k: _search(model, seed + k, time_limit, log, k),
                                  range(workers)))
     proven = max([start.bounds.value] + [s.bound for s in searches])
-    found = [s for s in searches if s.length is not None and s.length < start.length]
+    found = [(s.length, s.cycle) for s in searches
+             if s.length is not None and s.cycle is not None and s.length < start.length]
     if not found:
         status = "optimal" if proven >= start.length else "list"
         return replace(start, scheduler="cpsat", status=status,
                        best_bound=min(proven, start.length))
-    best = min(found, key=lambda s: s.length)
-    return replace(start, length=best.length, cycle=best.cycle, scheduler="cpsat",
-                   status="optimal" if proven >= best.length else "feasible",
-                   best_bound=min(proven, best.length))
+    length, cycle = min(found, key=lambda f: f[0])
+    return replace(start, length=length, cycle=cycle, scheduler="cpsat",
+                   status="optimal" if proven >= length else "feasible",
+                   best_bound=min(proven, length))
 
 
 @dataclass(frozen=True)

@@ -92,11 +92,12 @@ def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None 
                     scheduler="list", status=status, best_bound=bounds.value)
 
 
-def _best_run(setting: tuple, bound: int) -> tuple[dict[int, int], int]:
+def _best_run(setting: tuple[nx.DiGraph, Machine, int, int], bound: int
+              ) -> tuple[dict[int, int], int]:
     """The shorter of the height run and the justified run (not needed when the first
     meets `bound`) of the first strategy that meets the budget."""
     g, machine = setting[0], setting[1]
-    failure = None
+    failure: ScheduleError | None = None
     for strategy in STRATEGIES:
         try:
             first = _ListScheduler(*setting, strategy, heights(g, machine)).schedule()
@@ -111,6 +112,7 @@ def _best_run(setting: tuple, bound: int) -> tuple[dict[int, int], int]:
         except ScheduleError:
             return first
         return again if again[1] < first[1] else first
+    assert failure is not None  # every strategy failed
     raise failure
 
 

@@ -75,7 +75,8 @@ class Pool:
         return self._states()[name]
 
     def _constants(self) -> dict[int, int]:
-        return {p.load: p.register for p in self.entries if p.what == "constant"}
+        return {p.load: p.register for p in self.entries
+                if p.what == "constant" and p.load is not None}
 
     def _states(self) -> dict[str, int]:
         return {p.name: p.register for p in self.entries if p.what == "state"}
