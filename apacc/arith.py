@@ -91,7 +91,8 @@ def _operands(a, b) -> tuple[np.ndarray, np.ndarray]:
     if bad.any():
         i = int(np.argmax(bad))
         raise ArithmeticOverflow(f"operand with exponent field 255 (lane {i})", i)
-    return np.broadcast_arrays(a, b)
+    wide_a, wide_b = np.broadcast_arrays(a, b)
+    return wide_a, wide_b
 
 
 def _truncate24(x: np.ndarray) -> np.ndarray:

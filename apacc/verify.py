@@ -174,6 +174,7 @@ def verify_program(compiled, samples: int = 1000, seed: int = 0,
         result.bit_exact.append(compare(name, got[name], _pick(apac, name), ref[name], tol,
                                         mag[name]))
     first = {n: a[0] for n, a in sp.items()}
+    reference: dict[str, np.ndarray] | None
     if check is not None:
         reference, note = robot_reference.torques(check, first), check.note
     else:
@@ -198,8 +199,9 @@ def float64_runs(lowered: BlockProgram, sp, tk, entries):
     mag: dict[str, list] = {}
     depths: dict[str, int] = {}
     for name, k, n, state in entries:
-        given = {i: (sp[i][k] if n is None else tk[i][k, n])
-                 for i in (lowered.setpoint if n is None else lowered.tick).inputs()}
+        block = lowered.setpoint if n is None else lowered.tick
+        assert block is not None  # a tick entry: the program has a tick block
+        given = {i: (sp[i][k] if n is None else tk[i][k, n]) for i in block.inputs()}
         given |= {state_name(x): np.broadcast_to(v, _batch(given, state)) for x, v in
                   state.items()}
         suffix = "" if n is None else f"@{n + 1}"

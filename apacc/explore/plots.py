@@ -60,7 +60,7 @@ def _parameter_panel(ax, rows: list[dict], p: str) -> None:
         ax.scatter([r[p] for r in pts], [r["cycles"] for r in pts], s=14, alpha=0.6,
                    facecolors="tab:blue" if encodable else "none", edgecolors="tab:blue",
                    label="encodable" if encodable else "not encodable")
-    best = {}
+    best: dict[float, int] = {}
     for r in rows:
         best[r[p]] = min(best.get(r[p], r["cycles"]), r["cycles"])
     xs = sorted(best)

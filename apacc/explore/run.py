@@ -117,7 +117,7 @@ def mismatches(rows: list[dict]) -> list[dict]:
 
 def rejected_sources(rows: list[dict]) -> list[dict]:
     """For each source that no variant compiled (a source error), its first row."""
-    by_source = {}
+    by_source: dict[str, list[dict]] = {}
     for r in rows:
         by_source.setdefault(r["source"], []).append(r)
     return [mine[0] for mine in by_source.values()

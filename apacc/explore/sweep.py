@@ -65,7 +65,9 @@ def parse_parameter(text: str) -> Parameter:
 
 
 def _range(text: str, spec: str) -> list[int]:
-    lo, hi, step = _RANGE.match(spec).groups()
+    m = _RANGE.match(spec)
+    assert m is not None  # the caller matched it
+    lo, hi, step = m.groups()
     lo, hi, step = int(lo), int(hi), int(step or 1)
     if hi < lo or step < 1:
         raise SweepError(f"error: --sweep {text!r}: the range {lo}..{hi} holds no value "
