@@ -11,6 +11,7 @@ import pytest
 from apacc.dynamics import lagrange_euler, puma560, rne
 from apacc.errors import ApaccError
 from apacc.robots import Description, builtin_names, load_description, parse_description
+from apacc.robots.description import float3
 
 MINIMAL = """
 name = "one"
@@ -97,3 +98,11 @@ def test_bad_descriptions_are_one_line_errors(text, message):
 def test_missing_file_names_the_builtins(tmp_path):
     with pytest.raises(ApaccError, match="built-ins: panda, puma560, stanford"):
         load_description(str(tmp_path / "nope.toml"))
+
+
+def test_float3_gives_three_python_floats():
+    point = float3(np.array([1, 2.5, -3], dtype=np.float32))
+    assert point == (1.0, 2.5, -3.0)
+    assert all(type(x) is float for x in point)
+    with pytest.raises(ValueError):
+        float3([1.0, 2.0])
