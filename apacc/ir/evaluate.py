@@ -36,10 +36,10 @@ from apacc.ir import graph as ir
 @dataclass(frozen=True)
 class Plan:
     """A graph flattened for evaluation: its nodes in `ir.topological` order, each as
-    (op, argument indices into that order, payload: input name, const value or output
-    name), and after each the earlier values no later node reads (freed as it runs)."""
+    (op, argument indices into that order, input or output name, const value), and after
+    each the earlier values no later node reads (freed as it runs)."""
 
-    steps: tuple[tuple[str, tuple[int, ...], object], ...]
+    steps: tuple[tuple[str, tuple[int, ...], str, float], ...]
     frees: tuple[tuple[int, ...], ...]
     inputs: tuple[str, ...]
     outputs: tuple[str, ...]
@@ -56,8 +56,7 @@ def plan(g: nx.DiGraph) -> Plan:
         args = tuple(index[x] for x in d["args"])
         for a in args:
             last[a] = i
-        payload = d["value"] if d["op"] == "const" else d.get("name")
-        steps.append((d["op"], args, payload))
+        steps.append((d["op"], args, d.get("name") or "", d.get("value", 0.0)))
     frees: list[list[int]] = [[] for _ in order]
     for a, i in last.items():
         frees[i].append(a)
@@ -141,11 +140,11 @@ def _run(
     """Evaluate every step in order; drop a value once its last reader ran."""
     value: dict[int, np.ndarray] = {}
     results: dict[str, np.ndarray] = {}
-    for i, ((kind, a, payload), frees) in enumerate(zip(p.steps, p.frees, strict=True)):
+    for i, ((kind, a, name, const), frees) in enumerate(zip(p.steps, p.frees, strict=True)):
         if kind == "input":
-            value[i] = leaf_input(payload)
+            value[i] = leaf_input(name)
         elif kind == "const":
-            value[i] = leaf_const(payload)
+            value[i] = leaf_const(const)
         elif kind == "add":
             value[i] = add(value[a[0]], value[a[1]])
         elif kind == "mul":
@@ -153,7 +152,7 @@ def _run(
         elif kind == "neg":
             value[i] = neg(value[a[0]])
         else:
-            results[payload] = np.array(value[a[0]])
+            results[name] = np.array(value[a[0]])
         for x in frees:
             del value[x]
     return {name: results[name] for name in p.outputs}

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import networkx as nx
 import numpy as np
+from numpy.typing import ArrayLike
 
 from apacc.ir import graph as ir
 from apacc.ir.evaluate import Plan, plan
@@ -104,7 +105,7 @@ def _instantiate(rw: Rewriter, arg: int, span: ir.Span | None) -> dict[str, int]
     return {name: env[name] for name in SINCOS.outputs}
 
 
-Evaluator = Callable[[Plan, Mapping[str, np.ndarray]], dict[str, np.ndarray]]
+Evaluator = Callable[[Plan, Mapping[str, ArrayLike]], dict[str, np.ndarray]]
 SinCos = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
 
 
@@ -135,7 +136,7 @@ def evaluate_cut(g: nx.DiGraph | CutGraph, inputs: Mapping[str, np.ndarray],
     in for each cut; the cut outputs are left out of the result.  `fill` is what the cut
     inputs hold before their first round."""
     cg = g if isinstance(g, CutGraph) else prepare(g)
-    given = dict(inputs)
+    given: dict[str, ArrayLike] = dict(inputs)  # the cut inputs start as `fill`
     for _, halves in cg.cuts:
         for _, name in halves:
             given[name] = fill
