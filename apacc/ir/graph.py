@@ -20,6 +20,7 @@ lowers each to a multiply by the constant -1).
 
 from __future__ import annotations
 
+import heapq
 from collections import Counter
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -81,17 +82,22 @@ def add_node(
     return n
 
 
+# The accessors below read networkx's node and successor dicts (`_node`, `_succ`, the
+# dicts behind `g.nodes` and `g.successors`) directly: the passes call them millions of
+# times on a large program, and the views cost several times the dict lookup.
+
+
 def op(g: nx.DiGraph, n: int) -> str:
-    return g.nodes[n]["op"]
+    return g._node[n]["op"]
 
 
 def args(g: nx.DiGraph, n: int) -> tuple[int, ...]:
-    return g.nodes[n]["args"]
+    return g._node[n]["args"]
 
 
 def users(g: nx.DiGraph, n: int) -> list[int]:
     """Nodes that read n, in id order."""
-    return sorted(g.successors(n))
+    return sorted(g._succ[n])
 
 
 def set_args(g: nx.DiGraph, n: int, new_args: Iterable[int]) -> None:
@@ -114,7 +120,7 @@ def replace_uses(g: nx.DiGraph, old: int, new: int) -> None:
 
 def nodes_of(g: nx.DiGraph, kind: str) -> list[int]:
     """All nodes of one op, in id order."""
-    return sorted(n for n, d in g.nodes(data=True) if d["op"] == kind)
+    return sorted(n for n, d in g._node.items() if d["op"] == kind)
 
 
 def inputs(g: nx.DiGraph) -> list[int]:
@@ -130,13 +136,32 @@ def constants(g: nx.DiGraph) -> list[int]:
 
 
 def topological(g: nx.DiGraph) -> list[int]:
-    """Nodes in a deterministic topological order (smallest id first among ready nodes)."""
-    return list(nx.lexicographical_topological_sort(g))
+    """Nodes in a deterministic topological order (smallest id first among ready nodes:
+    the order of `nx.lexicographical_topological_sort`, by Kahn's algorithm on a heap of
+    ready ids).  ValueError on a cycle."""
+    pred, succ = g._pred, g._succ
+    waiting = {n: len(p) for n, p in pred.items() if p}
+    ready = [n for n, p in pred.items() if not p]
+    heapq.heapify(ready)
+    order = []
+    while ready:
+        n = heapq.heappop(ready)
+        order.append(n)
+        for u in succ[n]:
+            left = waiting[u] - 1
+            if left:
+                waiting[u] = left
+            else:
+                del waiting[u]
+                heapq.heappush(ready, u)
+    if waiting:
+        raise ValueError("the graph has a cycle")
+    return order
 
 
 def op_counts(g: nx.DiGraph) -> dict[str, int]:
     """The counts `--stats` prints. A neg costs one MU multiply, so `mul_ops` includes it."""
-    c = Counter(d["op"] for _, d in g.nodes(data=True))
+    c = Counter(d["op"] for d in g._node.values())
     return {
         "mul_ops": c["mul"] + c["neg"],
         "add_ops": c["add"],
@@ -150,15 +175,18 @@ def op_counts(g: nx.DiGraph) -> dict[str, int]:
 def check(g: nx.DiGraph) -> None:
     """Raise ValueError unless g is a well-formed IR graph (arity, edges mirror args, DAG,
     outputs are sinks, output names unique)."""
-    for n, d in g.nodes(data=True):
-        if d["op"] not in ARITY or len(d["args"]) != ARITY[d["op"]]:
+    pred, succ = g._pred, g._succ
+    names = set()
+    for n, d in g._node.items():
+        kind, operands = d["op"], d["args"]
+        if kind not in ARITY or len(operands) != ARITY[kind]:
             raise ValueError(f"node {n}: bad op or arity")
-        if set(g.predecessors(n)) != set(d["args"]):
+        if pred[n].keys() != set(operands):
             raise ValueError(f"node {n}: edges do not match args")
-        if d["op"] == "output" and g.out_degree(n):
-            raise ValueError(f"node {n}: an output is read")
-    if not nx.is_directed_acyclic_graph(g):
-        raise ValueError("the graph has a cycle")
-    names = [g.nodes[n]["name"] for n in outputs(g)]
-    if len(names) != len(set(names)):
-        raise ValueError("two outputs share a name")
+        if kind == "output":
+            if succ[n]:
+                raise ValueError(f"node {n}: an output is read")
+            if d["name"] in names:
+                raise ValueError("two outputs share a name")
+            names.add(d["name"])
+    topological(g)  # ValueError on a cycle
