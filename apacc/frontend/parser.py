@@ -24,7 +24,9 @@ longer than `MAX_LINE` is refused while lexing, before any costly stage (bench/s
 
 from __future__ import annotations
 
+import hashlib
 import math
+import sys
 from functools import cache
 from importlib.resources import files
 
@@ -32,6 +34,7 @@ import lark
 from lark import Token
 from lark.exceptions import UnexpectedCharacters, UnexpectedToken
 
+from apacc.cachedir import cache_dir, write_whole
 from apacc.diagnostics import Diagnostics
 from apacc.frontend import ast
 
@@ -64,9 +67,26 @@ DESCRIPTIONS = {
 
 @cache
 def _lark() -> lark.Lark:
+    """The LALR parser of grammar.lark.  Building its tables costs a quarter of a second,
+    so the built parser is kept in the grammar cache (apacc/cachedir.py), in a file named
+    by the SHA-256 of the grammar text and the lark and Python versions; a file that
+    cannot be read or loaded is built again and replaced."""
     grammar = files("apacc.frontend").joinpath("grammar.lark").read_text()
-    return lark.Lark(grammar, parser="lalr", lexer="basic", propagate_positions=True,
-                     maybe_placeholders=True)
+    folder = cache_dir("grammar")
+    path = None
+    if folder is not None:
+        key = hashlib.sha256(f"{lark.__version__} {sys.version_info[:2]}\n{grammar}".encode())
+        path = folder / f"{key.hexdigest()}.lark"
+        try:
+            with path.open("rb") as f:
+                return lark.Lark.load(f)
+        except Exception:  # noqa: BLE001 -- missing, truncated or foreign: build it anew
+            pass
+    parser = lark.Lark(grammar, parser="lalr", lexer="basic", propagate_positions=True,
+                       maybe_placeholders=True)
+    if path is not None:
+        write_whole(path, parser.save)
+    return parser
 
 
 def parse_into(text: str, diags: Diagnostics) -> ast.Module | None:

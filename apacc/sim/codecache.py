@@ -16,19 +16,16 @@ from __future__ import annotations
 import hashlib
 import importlib.util
 import marshal
-import os
-import tempfile
 from pathlib import Path
 from types import CodeType
+
+from apacc.cachedir import cache_dir as user_cache_dir
+from apacc.cachedir import write_whole
 
 
 def cache_dir() -> Path | None:
     """Where blocks are kept; None when the cache is off."""
-    chosen = os.environ.get("APACC_CACHE_DIR")
-    if chosen is not None:
-        return Path(chosen) if chosen else None
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base) / "apacc" / "blocks"
+    return user_cache_dir("blocks")
 
 
 def compile_cached(source: str, filename: str) -> CodeType:
@@ -46,15 +43,5 @@ def compile_cached(source: str, filename: str) -> CodeType:
     except (OSError, ValueError, EOFError, TypeError):
         pass
     code = compile(source, filename, "exec")
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        fd, temporary = tempfile.mkstemp(dir=folder, suffix=".tmp")
-    except OSError:
-        return code
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(marshal.dumps(code))
-        os.replace(temporary, path)
-    except OSError:
-        Path(temporary).unlink(missing_ok=True)
+    write_whole(path, lambda f: f.write(marshal.dumps(code)))
     return code
