@@ -23,8 +23,9 @@ def use_count(g: nx.DiGraph, n: int) -> int:
     the passes only ask "once, or more?", and an input read by thousands of nodes must not
     cost thousands of steps per question."""
     count = 0
-    for u in g.successors(n):
-        count += ir.args(g, u).count(n)
+    nodes = g._node
+    for u in g._succ[n]:
+        count += nodes[u]["args"].count(n)
         if count >= 2:
             return 2
     return count
@@ -32,12 +33,12 @@ def use_count(g: nx.DiGraph, n: int) -> int:
 
 def known(g: nx.DiGraph, n: int) -> float | None:
     """The value of n if it is a const whose value passes may use, else None."""
-    d = g.nodes[n]
+    d = g._node[n]
     return d["value"] if d["op"] == "const" and not d["opaque"] else None
 
 
 def is_const(g: nx.DiGraph, n: int) -> bool:
-    return g.nodes[n]["op"] == "const"
+    return g._node[n]["op"] == "const"
 
 
 def const_key(value: float, opaque: bool, name: str | None) -> tuple:
@@ -104,22 +105,24 @@ class Rewriter:
 
     def find(self, kind: str, args: tuple[int, ...]) -> int | None:
         """An existing node computing `kind` of `args` (commutation allowed), or None."""
-        want = sorted(args) if kind in ir.COMMUTATIVE else list(args)
+        commutative = kind in ir.COMMUTATIVE
+        want = sorted(args) if commutative else list(args)
         # Such a node reads every arg: look among the readers of the least-read one
-        # (a value read by thousands of nodes would make this quadratic).
-        if len(args) > 1 and self.g.out_degree(args[1]) < self.g.out_degree(args[0]):
-            candidates = [u for u in ir.users(self.g, args[1])
-                          if args[0] in self.g.nodes[u]["args"]]
-        else:
-            candidates = ir.users(self.g, args[0])
-        for u in candidates:
-            d = self.g.nodes[u]
-            if d["op"] != kind:
+        # (a value read by thousands of nodes would make this quadratic); the match with
+        # the lowest id wins.
+        nodes, succ = self.g._node, self.g._succ
+        readers = succ[args[0]]
+        if len(args) > 1 and len(succ[args[1]]) < len(readers):
+            readers = succ[args[1]]
+        found = None
+        for u in readers:
+            d = nodes[u]
+            if d["op"] != kind or (found is not None and u > found):
                 continue
-            have = sorted(d["args"]) if kind in ir.COMMUTATIVE else list(d["args"])
+            have = sorted(d["args"]) if commutative else list(d["args"])
             if have == want:
-                return u
-        return None
+                found = u
+        return found
 
     def make(self, kind: str, args: Iterable[int], span: ir.Span | None = None) -> int:
         args = tuple(args)
@@ -168,20 +171,25 @@ def copy_leaf(rw: Rewriter, d: dict) -> int:
 def dead_from(g: nx.DiGraph, roots: Iterable[int]) -> list[int]:
     """The nodes that are dead once nothing reads `roots`: each root without readers
     (inputs and outputs excepted) and, recursively, operands only dead nodes read."""
-    readers = {}
+    nodes, succ = g._node, g._succ
+    readers: dict[int, int] = {}
     dead: list[int] = []
-    stack = [r for r in roots if r in g]
+    stack = [r for r in roots if r in nodes]
     seen = set()
     while stack:
         n = stack.pop()
-        if n in seen or g.nodes[n]["op"] in KEPT:
+        if n in seen or nodes[n]["op"] in KEPT:
             continue
-        if readers.setdefault(n, g.out_degree(n)) > 0:
+        left = readers.get(n)
+        if left is None:
+            left = readers[n] = len(succ[n])
+        if left > 0:
             continue
         seen.add(n)
         dead.append(n)
-        for a in set(ir.args(g, n)):
-            readers[a] = readers.setdefault(a, g.out_degree(a)) - 1
+        for a in set(nodes[n]["args"]):
+            left = readers.get(a)
+            readers[a] = (len(succ[a]) if left is None else left) - 1
             stack.append(a)
     return dead
 
