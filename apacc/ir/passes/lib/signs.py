@@ -118,25 +118,37 @@ class Polarity:
 
     def _attempt(self, nodes: list[int], change) -> bool:
         """Apply change() (it flips something of `nodes`); keep it if the cost drops,
-        else undo it.  Only the readers of `nodes` and they themselves change slots."""
+        else undo it.  Only the readers of `nodes` and they themselves change slots, so
+        only their operands' wants move: counted before and after the change, the cost
+        over those operands is compared without touching `wants` unless kept."""
         touched = list(dict.fromkeys(r for n in nodes for r in (n, *self.readers.get(n, []))))
-        watch = {a for r in touched for a, _ in self.operands[r]} | set(nodes)
+        operands = self.operands
 
-        def local_cost() -> int:
-            return sum(1 for a in watch if self.wants[a] > 0 and a not in self.constant)
-
-        def apply() -> None:
+        def wanted() -> dict[int, int]:
+            count: dict[int, int] = {}
             for r in touched:
-                self._count(r, -1)
-            change()
-            for r in touched:
-                self._count(r, +1)
+                for i in self._slots(r):
+                    a = operands[r][i][0]
+                    count[a] = count.get(a, 0) + 1
+            return count
 
-        before = local_cost()
-        apply()
-        if local_cost() < before:
+        before = wanted()
+        change()
+        after = wanted()
+        watch = {a for r in touched for a, _ in operands[r]} | set(nodes)
+        wants, constant = self.wants, self.constant
+        old = new = 0
+        for a in watch:
+            if a in constant:
+                continue
+            w = wants[a]
+            old += w > 0
+            new += w - before.get(a, 0) + after.get(a, 0) > 0
+        if new < old:
+            for a in before.keys() | after.keys():
+                wants[a] += after.get(a, 0) - before.get(a, 0)
             return True
-        apply()  # every change is its own inverse
+        change()  # every change is its own inverse
         return False
 
     def _flip_all(self, nodes: list[int]):
