@@ -50,6 +50,7 @@ class FactorCommonTerms:
             builds = variants(g, n, self.lookahead, self.expand_limit)
             costs = [measure(g, rw, n, b, weight, self.neg_cost) for b in builds]
             best = min(range(len(builds)), key=lambda i: costs[i])
-            replace_if(g, rw, n, builds[best], pays, weight, self.neg_cost)
+            if pays(costs[best]):  # measured on this very graph: a rebuild that does not
+                replace_if(g, rw, n, builds[best], pays, weight, self.neg_cost)  # pay stays
         remove_dead(g)
         return g
