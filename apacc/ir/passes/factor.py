@@ -38,7 +38,8 @@ class FactorCommonTerms:
         rw = Rewriter(g)
         roots = [n for n in ir.topological(g)
                  if ir.op(g, n) == "add" and not is_interior_add(g, n)]
-        shared = shared_pairs(g, roots, self.expand_limit) if self.anticipate else {}
+        expanded: dict[int, list] = {}  # root -> its "expand" terms, until g changes
+        shared = shared_pairs(g, roots, self.expand_limit, expanded) if self.anticipate else {}
 
         def weight(h: nx.DiGraph, n: int) -> float:
             return 1.0 / shared.get(tuple(sorted(ir.args(h, n))), 1) if ir.op(h, n) == "mul" \
@@ -47,10 +48,12 @@ class FactorCommonTerms:
         for n in roots:
             if n not in g or ir.op(g, n) != "add" or is_interior_add(g, n):
                 continue
-            builds = variants(g, n, self.lookahead, self.expand_limit)
+            builds = variants(g, n, self.lookahead, self.expand_limit, expanded.get(n))
             costs = [measure(g, rw, n, b, weight, self.neg_cost) for b in builds]
             best = min(range(len(builds)), key=lambda i: costs[i])
-            if pays(costs[best]):  # measured on this very graph: a rebuild that does not
-                replace_if(g, rw, n, builds[best], pays, weight, self.neg_cost)  # pay stays
+            # measured on this very graph: a rebuild that does not pay is not tried again
+            if pays(costs[best]) and replace_if(g, rw, n, builds[best], pays, weight,
+                                                self.neg_cost)[0]:
+                expanded.clear()  # g changed: every root's terms may have
         remove_dead(g)
         return g

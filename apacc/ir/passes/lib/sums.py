@@ -21,13 +21,18 @@ Term = tuple[float, tuple[int, ...]]  # coefficient, factors sorted by id
 MODES = ("exclusive", "deep", "expand")
 
 
-def shared_pairs(g: nx.DiGraph, roots: list[int], limit: int) -> dict[tuple[int, int], int]:
+def shared_pairs(g: nx.DiGraph, roots: list[int], limit: int,
+                 expanded: dict[int, list[Term]] | None = None) -> dict[tuple[int, int], int]:
     """Products of two factors that the multiplied-out sums of two or more roots contain,
-    with how many: a rebuild that creates one is charged only its share."""
+    with how many: a rebuild that creates one is charged only its share.  `expanded`, if
+    given, receives each root's multiplied-out terms (valid while g is unchanged)."""
     count: Counter = Counter()
     for n in roots:
         pairs = set()
-        for _, factors in _terms(g, n, "expand", limit):
+        terms = _terms(g, n, "expand", limit)
+        if expanded is not None:
+            expanded[n] = terms
+        for _, factors in terms:
             pairs.update((a, b) for i, a in enumerate(factors) for b in factors[i + 1:])
         count.update(pairs)
     return {p: k for p, k in count.items() if k >= 2}
@@ -72,13 +77,21 @@ def _expand(g: nx.DiGraph, terms: list[Term], limit: int, dissolve: frozenset[in
     return out
 
 
-def variants(g: nx.DiGraph, root: int, lookahead: int, limit: int) -> list:
+def variants(g: nx.DiGraph, root: int, lookahead: int, limit: int,
+             expanded: list[Term] | None = None) -> list:
     """The candidate rebuilds of the sum at root, each a function of a Rewriter: every
-    view, with each of the `lookahead` most shared factors taken first."""
+    view, with each of the `lookahead` most shared factors taken first; a view with the
+    same terms as an earlier one adds nothing (its rebuilds would be the same).
+    `expanded`: the root's "expand" terms, if known for g as it is."""
     span = g.nodes[root]["span"]
     builds = []
+    seen = []
     for mode in MODES:
-        terms = _terms(g, root, mode, limit)
+        terms = expanded if mode == "expand" and expanded is not None else \
+            _terms(g, root, mode, limit)
+        if terms in seen:
+            continue
+        seen.append(terms)
         builds += [partial(_rebuild, terms=terms, span=span, pick=k)
                    for k in range(max(1, min(lookahead, _choices(terms))))]
     return builds
