@@ -23,6 +23,7 @@ and the tick block reads.
 from __future__ import annotations
 
 from dataclasses import fields, is_dataclass
+from typing import get_args
 
 from apacc.frontend import algebra, ast
 from apacc.frontend.algebra import SCALAR, TypeMismatch, Value
@@ -46,13 +47,21 @@ def has_runtime_blocks(program: ast.Module) -> bool:
 
 
 def _nodes(node):
-    """Every AST node under `node`, itself included."""
-    yield node
-    for f in fields(node):
-        value = getattr(node, f.name)
-        for item in value if isinstance(value, tuple) else (value,):
-            if is_dataclass(item) and not isinstance(item, ast.Pos):
-                yield from _nodes(item)
+    """Every AST node under `node`, itself included, but for expressions (no statement
+    is ever inside one): a walk with an explicit stack, in no particular order, linear
+    in the statements, not in the source's every subexpression."""
+    stack = [node]
+    while stack:
+        node = stack.pop()
+        yield node
+        for f in fields(node):
+            value = getattr(node, f.name)
+            for item in value if isinstance(value, tuple) else (value,):
+                if is_dataclass(item) and not isinstance(item, _NOT_WALKED):
+                    stack.append(item)
+
+
+_NOT_WALKED = (ast.Pos, *get_args(ast.Expr))
 
 
 class BlockEmitter(IREmitter):
