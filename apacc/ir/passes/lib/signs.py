@@ -75,8 +75,9 @@ class Polarity:
         self.readers: dict[int, list[int]] = defaultdict(list)
         for n in self.nodes:
             for a, _ in self.operands[n]:
-                if n not in self.readers[a]:
-                    self.readers[a].append(n)
+                readers = self.readers[a]
+                if not readers or readers[-1] != n:  # n reads a once or twice, in a row
+                    readers.append(n)
         self.choice = {n: self._default_choice(n) for n in self.nodes if self.kind[n] == "mul"}
         self.wants: dict[int, int] = defaultdict(int)  # value -> readers wanting -value
         self.recount()
