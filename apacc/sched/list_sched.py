@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import heapq
 from collections import Counter
+from dataclasses import dataclass
 
 import networkx as nx
 
@@ -50,6 +51,7 @@ from apacc.sched.bounds import (
     heights,
     lower_bounds,
 )
+from apacc.sched.regalloc import cycle_intervals, most_live
 from apacc.sched.schedule import Schedule
 
 UNITS = ("add", "mul")
@@ -74,7 +76,10 @@ def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None 
     """A valid loop-body schedule for graph `g` (registers not yet assigned).
 
     `registers` is the register budget (default: all of the machine's), shared by the
-    constants and the live values.  Raises `ScheduleError` when it cannot be met."""
+    constants and the live values.  The result is the shortest of a family of runs that
+    does not depend on the budget (`shortest_run`), among those that fit it, so more
+    registers never give a longer schedule.  Raises `ScheduleError` when it cannot be
+    met."""
     budget = machine.registers if registers is None else registers
     if budget > machine.registers:
         raise ScheduleError(f"register budget {budget} exceeds the machine's "
@@ -84,46 +89,143 @@ def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None 
         raise ScheduleError(f"register budget {budget} cannot be met: the program has "
                             f"{len(constants)} constants, each in its own register")
     bounds = lower_bounds(g, machine)
-    aim = max(bounds.resource, bounds.critical_path)
-    setting = (g, machine, budget - len(constants), aim)
-    cycle, length = _best_run(setting, bounds.value)
+    shape = _Shape.of(g, machine, max(bounds.resource, bounds.critical_path))
+    cycle, length = shortest_run(shape, budget - len(constants),
+                                 machine.registers - len(constants), bounds.value)
     status = "optimal" if length == bounds.value else "list"
     return Schedule(length=length, cycle=cycle, constants=constants, bounds=bounds,
                     scheduler="list", status=status, best_bound=bounds.value)
 
 
-def _best_run(setting: tuple, bound: int) -> tuple[dict[int, int], int]:
-    """The shorter of the height run and the justified run (not needed when the first
-    meets `bound`) of the first strategy that meets the budget."""
-    g, machine = setting[0], setting[1]
-    failure = None
-    for strategy in STRATEGIES:
+@dataclass(frozen=True)
+class _Shape:
+    """What every run on one graph shares: the graph, the machine, the aim (the larger of
+    the resource and critical-path bounds), each node's kind, distinct value operands,
+    readers and height."""
+
+    g: nx.DiGraph
+    machine: Machine
+    aim: int
+    kind: dict[int, str]
+    operands: dict[int, list[int]]
+    readers: dict[int, list[int]]
+    height: dict[int, int]
+
+    @classmethod
+    def of(cls, g: nx.DiGraph, machine: Machine, aim: int) -> _Shape:
+        kind = {n: ir.op(g, n) for n in g.nodes if ir.op(g, n) != "const"}
+        operands = {n: sorted({a for a in ir.args(g, n) if a in kind}) for n in kind}
+        readers = {n: ir.users(g, n) for n in kind}
+        return cls(g, machine, aim, kind, operands, readers, heights(g, machine))
+
+    @property
+    def floor(self) -> int:
+        """Value registers every schedule needs at least: an op's distinct value operands
+        are all live when it issues."""
+        return max([0] + [len(a) for a in self.operands.values()])
+
+
+def ladder(top_least: int, floor: int, reference: int) -> list[int]:
+    """The value budgets of the runs below the machine's (descending): top_least - 1,
+    top_least - 2, top_least - 4, ... down to `floor`, the reference order's pressure
+    (where the last strategy always fits) and `floor` itself."""
+    steps = {top_least - 2 ** k for k in range(top_least.bit_length() + 1)}
+    steps |= {floor, reference}
+    return sorted((b for b in steps if floor <= b < top_least), reverse=True)
+
+
+def shortest_run(shape: _Shape, value_budget: int, top: int, bound: int
+                 ) -> tuple[dict[int, int], int]:
+    """The shortest run that fits `value_budget` value registers, from a family of runs
+    fixed by the graph alone: `_best_run` at the machine's budget `top` and at each
+    budget of `ladder` below the least budget that top run depends on.  A run fits
+    every budget from the registers it uses (`most_live`) up, so a larger budget chooses
+    among more runs and never gets a longer schedule.
+
+    A run reports the least budget at which it makes every decision the same way
+    (`_ListScheduler.least_budget`); ladder budgets at or above it are the same run and
+    are skipped.  The search stops when a fitting run meets `bound`; among runs of one
+    length the one using the fewest registers wins (ties: the first).  The result's
+    length is the least over the family's runs that fit, whatever the order."""
+    if value_budget < shape.floor:
+        raise ScheduleError(f"register budget cannot be met: an operation reads "
+                            f"{shape.floor} values and {value_budget} registers are left "
+                            "after the constants")
+    best: tuple[dict[int, int], int] | None = None
+    best_key = None  # (length, registers) of `best`
+    failure: ScheduleError | None = None
+    covered = None  # the least budget the last run stands for
+    steps = [top]
+    while steps:
+        budget = steps.pop(0)
+        if covered is not None and budget >= covered:
+            continue
         try:
-            first = _ListScheduler(*setting, strategy, heights(g, machine)).schedule()
+            run, covered = _best_run(shape, budget, bound)
+        except _Failed as e:
+            failure, covered = failure or e.error, e.least
+        else:
+            key = (run[1], most_live(cycle_intervals(shape.g, run[0], shape.machine)))
+            if key[1] <= value_budget and (best_key is None or key < best_key):
+                best, best_key = run, key
+            if best_key is not None and best_key[0] <= bound:
+                break
+        if budget == top:
+            steps = ladder(covered, shape.floor, reference_pressure(shape))
+    if best is None:
+        raise failure or ScheduleError(
+            f"register budget cannot be met: {value_budget} registers are left after the "
+            "constants, fewer than the list scheduler's schedules need")
+    return best
+
+
+class _Failed(Exception):
+    """Every strategy failed at a budget; `least` as in `_best_run`."""
+
+    def __init__(self, error: ScheduleError, least: int):
+        super().__init__(error.message)
+        self.error, self.least = error, least
+
+
+def _best_run(shape: _Shape, budget: int, bound: int
+              ) -> tuple[tuple[dict[int, int], int], int]:
+    """((cycles, length), least budget making the same decisions) at value budget
+    `budget`: the shorter of the height run and the justified run (not needed when the
+    first meets `bound`) of the first strategy that meets the budget; `_Failed` when
+    none does."""
+    failure = None
+    least = 0
+    for strategy in STRATEGIES:
+        run = _ListScheduler(shape, budget, strategy, shape.height)
+        try:
+            first = run.schedule()
         except ScheduleError as e:
             failure = e
             continue
+        finally:
+            least = max(least, run.least_budget)
         if strategy == "in order" or first[1] <= bound:
-            return first
+            return first, least
+        again_run = _ListScheduler(shape, budget, strategy,
+                                   justified_heights(shape, *first))
         try:
-            again = _ListScheduler(*setting, strategy,
-                                   justified_heights(g, machine, *first)).schedule()
+            again = again_run.schedule()
         except ScheduleError:
-            return first
-        return again if again[1] < first[1] else first
-    raise failure
+            return first, max(least, again_run.least_budget)
+        least = max(least, again_run.least_budget)
+        return (again if again[1] < first[1] else first), least
+    assert failure is not None
+    raise _Failed(failure, least)
 
 
-def justified_heights(g: nx.DiGraph, machine: Machine, cycle: dict[int, int], length: int
-                      ) -> dict[int, int]:
+def justified_heights(shape: _Shape, cycle: dict[int, int], length: int) -> dict[int, int]:
     """Heights measured on a finished schedule: length minus the latest cycle each node
     could have issued in without moving its readers."""
-    tallest = heights(g, machine)
     height = {}
-    for n in tallest:
-        readers = ir.users(g, n)
-        latest = (min(cycle[r] for r in readers) - machine.latency(ir.op(g, n))
-                  if readers else length - tallest[n])
+    for n, tallest in shape.height.items():
+        readers = shape.readers[n]
+        latest = (min(cycle[r] for r in readers) - shape.machine.latency(shape.kind[n])
+                  if readers else length - tallest)
         height[n] = length - latest
     return height
 
@@ -131,19 +233,18 @@ def justified_heights(g: nx.DiGraph, machine: Machine, cycle: dict[int, int], le
 class _ListScheduler:
     """The state of one list-scheduling run; `schedule()` runs it."""
 
-    def __init__(self, g: nx.DiGraph, machine: Machine, value_budget: int, aim: int,
-                 strategy: str, height: dict[int, int]):
-        self.g, self.machine, self.value_budget = g, machine, value_budget
-        self.aim, self.height = aim, height
-        self.margin = value_budget + 1 if strategy == "pressure" else PRESSURE_MARGIN
+    def __init__(self, shape: _Shape, value_budget: int, strategy: str,
+                 height: dict[int, int]):
+        g = shape.g
+        self.machine, self.value_budget = shape.machine, value_budget
+        self.aim, self.height = shape.aim, height
+        self.always_binding = strategy == "pressure"
+        self.least_budget = 0  # the least budget at which every decision so far is the same
         self.count_from_write = strategy == "height"
         self.lazy_reads = strategy == "pressure"
         self.order = reference_order(g) if strategy == "in order" else []
         self.next_in_order = 0
-        self.kind = {n: ir.op(g, n) for n in g.nodes if ir.op(g, n) != "const"}
-        self.operands = {n: sorted({a for a in ir.args(g, n) if a in self.kind})
-                         for n in self.kind}
-        self.readers = {n: ir.users(g, n) for n in self.kind}
+        self.kind, self.operands, self.readers = shape.kind, shape.operands, shape.readers
         self.readers_left = {n: len(self.readers[n]) for n in self.kind}
         self.operands_left = {n: len(self.operands[n]) for n in self.kind}
         self.ready_at = dict.fromkeys(self.kind, 0)
@@ -183,7 +284,7 @@ class _ListScheduler:
                     last_type1 = t
                     if not self.readers[n]:
                         end = max(end, t + self.machine.write_offset(kind) + 1)
-            if self._free() < 0:
+            if not self._fits(self.occupied):
                 raise ScheduleError(f"register budget cannot be met: at cycle {t + 1}, "
                                     f"{self.occupied} live values need the "
                                     f"{self.value_budget} registers left after the constants")
@@ -238,7 +339,7 @@ class _ListScheduler:
                 and t + self.machine.write_offset(self.kind[m]) == lands)
             if writes >= self.machine.rf_writes_per_cycle:
                 return False
-        return self._net([*word, n]) <= self._free()
+        return self._fits(self.occupied + self._net([*word, n]))
 
     # ---------------------------------------------------------------- candidate words
 
@@ -271,7 +372,7 @@ class _ListScheduler:
         if len(heap) > 2 * (len(self.kind) - len(self.cycle)):
             heap[:] = [entry for entry in heap if entry[1] not in self.cycle]
             heapq.heapify(heap)
-        room = self._free() - self._net(word)
+        claimed = self.occupied + self._net(word)
         beside: dict[int, int] = {}
         for m in word:
             for a in self.operands[m]:
@@ -283,7 +384,7 @@ class _ListScheduler:
             net = 1 - sum(1 for a in self.operands[n]
                           if self.readers_left[a] == 1 + beside.get(a, 0))
             key = (net, -self.height[n], n)
-            if net <= room and (best_key is None or key < best_key):
+            if self._fits(claimed + net) and (best_key is None or key < best_key):
                 best, best_key = n, key
         return best if best is not None and self._can_issue(best, word, t) else None
 
@@ -297,8 +398,20 @@ class _ListScheduler:
     def _free(self) -> int:
         return self.value_budget - self.occupied
 
+    def _fits(self, registers: int) -> bool:
+        """Do `registers` values fit the value budget?  Every decision that depends on the
+        budget asks this, so a yes raises `least_budget`: the run is the same at every
+        budget from `least_budget` up to its own."""
+        if registers > self.value_budget:
+            return False
+        self.least_budget = max(self.least_budget, registers)
+        return True
+
     def _binding(self) -> bool:
-        return self._free() - len(self.landings) < self.margin
+        """Does the budget bind: fewer registers free than one type-1 word can claim
+        (always, for the "pressure" strategy)?"""
+        return self.always_binding or not self._fits(
+            self.occupied + len(self.landings) + PRESSURE_MARGIN)
 
     def _net(self, word: list[int]) -> int:
         """Registers claimed minus registers freed if `word` issued now."""
@@ -383,6 +496,20 @@ def reference_order(g: nx.DiGraph) -> list[int]:
         return (position[n], 1, n)
 
     return sorted((n for n in g.nodes if ir.op(g, n) != "const"), key=place)
+
+
+def reference_pressure(shape: _Shape) -> int:
+    """Values live at once when `reference_order` runs one node at a time (a value
+    nobody reads counted live to the end): the last strategy fits any budget this large."""
+    readers_left = {n: len(r) for n, r in shape.readers.items()}
+    live = peak = 0
+    for n in reference_order(shape.g):
+        for a in shape.operands[n]:
+            readers_left[a] -= 1
+            live -= readers_left[a] == 0
+        live += shape.kind[n] != "output"
+        peak = max(peak, live)
+    return peak
 
 
 def _one_word(nodes: list[int], kind: dict[int, str]) -> bool:

@@ -14,6 +14,7 @@ register for the one cycle after its write.
 from __future__ import annotations
 
 import heapq
+from collections.abc import Mapping
 
 import networkx as nx
 
@@ -27,15 +28,32 @@ def live_intervals(g: nx.DiGraph, schedule: Schedule, machine: Machine = APAC
                    ) -> dict[int, tuple[int, int]]:
     """Value node -> (start, end): it holds its register from the end of cycle `start`
     to the end of cycle `end`."""
+    return cycle_intervals(g, schedule.cycle, machine)
+
+
+def cycle_intervals(g: nx.DiGraph, cycle: Mapping[int, int], machine: Machine = APAC
+                    ) -> dict[int, tuple[int, int]]:
+    """`live_intervals` of the issue cycles `cycle` (node -> body cycle)."""
     intervals = {}
-    for n, t in schedule.cycle.items():
+    for n, t in cycle.items():
         kind = ir.op(g, n)
         if kind not in VALUE_OPS:
             continue
         start = t + machine.write_offset(kind)
-        reads = [schedule.cycle[u] for u in ir.users(g, n)]
+        reads = [cycle[u] for u in ir.users(g, n)]
         intervals[n] = (start, max(reads) if reads else start + 1)
     return intervals
+
+
+def most_live(intervals: dict[int, tuple[int, int]]) -> int:
+    """The most values live at once: the registers `colour_intervals` uses for them."""
+    events = sorted([(end, -1) for _, end in intervals.values()]
+                    + [(start, 1) for start, _ in intervals.values()])
+    live = peak = 0
+    for _, change in events:  # at one cycle, ends (-1) free before starts (+1) claim
+        live += change
+        peak = max(peak, live)
+    return peak
 
 
 def colour_intervals(intervals: dict[int, tuple[int, int]], registers: range,

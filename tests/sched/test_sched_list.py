@@ -106,3 +106,28 @@ def test_machine_timing_is_read_from_the_machine():
     slow = Machine(au_stages=6, mu_stages=6)
     s = schedule(chain(4), slow)
     assert s.length == 1 + 4 * slow.mu_latency + 1
+
+
+
+@settings(max_examples=40, deadline=None)
+@given(graphs(max_ops=120), st.integers(0, 40), st.integers(1, 40))
+def test_more_registers_never_give_a_longer_schedule(g, few, more):
+    """Issue 11: a larger budget is met whenever a smaller one is, never by a longer
+    schedule, and the schedule fits the budget it was made for."""
+    few = min(256, len(ir.constants(g)) + few)
+    many = min(256, few + more)
+    try:
+        tight = schedule(g, registers=few)
+    except ScheduleError:
+        return
+    loose = schedule(g, registers=many)
+    assert loose.length <= tight.length
+    assert len(set(loose.register.values())) <= many
+
+
+@pytest.mark.parametrize(("seed", "few", "more"), [(2, 31, 33), (3, 21, 23), (5, 33, 35)])
+def test_budget_anomalies_of_the_greedy_run_are_gone(seed, few, more):
+    # the greedy run alone gave these graphs a longer schedule with two more registers
+    # (98 -> 99, 107 -> 109, 96 -> 97 cycles)
+    g = random_graph(seed, ops=150, inputs=10, outputs=4, locality=30)
+    assert list_schedule(g, registers=more).length <= list_schedule(g, registers=few).length
