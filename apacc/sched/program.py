@@ -163,11 +163,30 @@ def schedule(program: BlockProgram, machine: Machine = APAC, scheduler: str = "l
                    for b, (g, updates) in zip(program.blocks, graphs, strict=True))
     result = ProgramSchedule(program.states, pool, blocks, budget)
     if result.words > machine.pm_words:
-        raise ScheduleError(f"the program needs {result.words} words ({len(pool.loads)} "
-                            f"prologue + {result.words - len(pool.loads)} in blocks); the "
-                            f"PM holds {machine.pm_words}")
+        raise ScheduleError(pm_overflow(result, machine))
     check_schedule(result, machine)
     return result
+
+
+def pm_overflow(result: ProgramSchedule, machine: Machine) -> str:
+    """The one-line error of a program whose words do not fit the PM: the words needed,
+    what used them, the least any schedule of these blocks needs, and a hint."""
+    prologue = len(result.pool.loads)
+    jump = len(result.blocks) > 1
+    least = prologue + jump + sum(b.schedule.bounds.value for b in result.blocks)
+    used = ", ".join(f"{b.name} block {b.schedule.length} (lower bound "
+                     f"{b.schedule.bounds.value})" for b in result.blocks)
+    constants = sum(p.what == "constant" for p in result.pool.entries)
+    if least > machine.pm_words:
+        hint = ("no schedule of these blocks fits: compute less on the APAC (e.g. sin/cos "
+                "from the host, apacc gen --sincos host) or move work to the host")
+    else:
+        hint = (f"a schedule at the lower bound would fit ({least} words): try "
+                "--scheduler cpsat, or more --registers if the budget binds")
+    return (f"the program needs {result.words} words ({prologue} prologue loads for "
+            f"{constants} constants and the states, {used}"
+            f"{', the jump back' if jump else ''}); the PM holds {machine.pm_words}; at "
+            f"least {least} words whatever the schedule; hint: {hint}")
 
 
 def scheduling_graph(block: Block, states: tuple[StateVar, ...]

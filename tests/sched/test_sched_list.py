@@ -6,7 +6,7 @@ when the budget binds it delays ops rather than failing."""
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from schedkit import chain, chains, graphs, independent, random_graph, schedule
+from schedkit import chain, chains, graphs, independent, random_graph, schedule, scheduled
 
 from apacc.errors import ScheduleError
 from apacc.ir import graph as ir
@@ -91,9 +91,26 @@ def test_too_many_constants_for_the_budget():
 
 
 def test_program_memory_overflow_names_the_count():
-    with pytest.raises(ScheduleError, match=r"needs 33 words \(1 prologue \+ 32 in blocks\); "
-                                            r"the PM holds 20"):
+    with pytest.raises(ScheduleError) as e:
         schedule(chain(6), Machine(pm_words=20))
+    assert e.value.message == (
+        "the program needs 33 words (1 prologue loads for 1 constants and the states, "
+        "setpoint block 32 (lower bound 32)); the PM holds 20; at least 33 words whatever "
+        "the schedule; hint: no schedule of these blocks fits: compute less on the APAC "
+        "(e.g. sin/cos from the host, apacc gen --sincos host) or move work to the host")
+
+
+def test_program_memory_overflow_that_a_better_schedule_could_fit_says_so():
+    g = random_graph(7, ops=30, inputs=5, outputs=3, locality=10)
+    program = scheduled(g)
+    s = program.blocks[0].schedule
+    assert s.length > s.bounds.value
+    least = program.words - s.length + s.bounds.value
+    with pytest.raises(ScheduleError, match=rf"needs {program.words} words .* at least "
+                                            rf"{least} words whatever the schedule; hint: a "
+                                            r"schedule at the lower bound would fit .*"
+                                            r"--scheduler cpsat"):
+        schedule(g, Machine(pm_words=program.words - 1))
 
 
 def test_same_graph_same_schedule():
