@@ -171,7 +171,7 @@ def program_stats(sched: ProgramSchedule, options: Options) -> dict:
         scheduled = op_counts(b.graph)
         per_block[b.name] = {
             "cycles": s.length, "repeat": b.repeat, "lower_bound": s.bounds.value,
-            "scheduler": s.scheduler, "solver_status": s.status, "copies": b.copies,
+            "scheduler": s.scheduler, "solver_status": solver_status(s), "copies": b.copies,
             "moved": len(b.moved),
             **{k: scheduled[k] for k in ("mul_ops", "add_ops", "inputs", "outputs")},
         }
@@ -194,10 +194,17 @@ def program_stats(sched: ProgramSchedule, options: Options) -> dict:
         "registers_used": sched.registers_used,
         "register_budget": options.registers or options.machine.registers,
         "scheduler": main.scheduler,
-        "solver_status": main.status,
+        "solver_status": solver_status(main),
         "gap": round((cycles - proven) / cycles, 6) if cycles else 0.0,
     }
     if sched.runtime:
         stats["pinned_registers"] = sched.pool.size
         stats["blocks"] = per_block
     return stats
+
+
+def solver_status(s: Schedule) -> str:
+    """"optimal", "feasible" or "list" (docs/scheduling.md, "CP-SAT model"), with
+    ", cut by the wall clock" when a CP-SAT search stopped at the time limit before its
+    deterministic limit (the result may then not reproduce)."""
+    return s.status + (", cut by the wall clock" if s.cut_by_clock else "")

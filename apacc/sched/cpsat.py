@@ -12,10 +12,13 @@ the `workers` searches is a single-threaded CP-SAT run of its own seed (`seed`,
 `seed + 1`, ...), and the runs go side by side on threads: every search follows the same
 path on every run.  Where it stops is decided by CP-SAT's deterministic time, not by the
 clock: `time_limit` seconds become `DETERMINISTIC_PER_SECOND * time_limit` deterministic
-units (the rate measured on this project's 2-core machine), so the same input gives the
-same schedule, and the same `.bin`, on any machine and under any load.  A wall-clock cap of
-`WALL_CLOCK_CAP * time_limit` guards against a very slow machine; a search it cuts short
-is logged as no longer reproducible.
+units (the rate measured on this project's 2-core machine when unloaded), so the same
+input gives the same schedule, and the same `.bin`, wherever the searches reach that
+point within the time limit.  The limit itself is wall-clock time and holds: the whole
+call, list schedule and model building included, ends within `time_limit`, less a
+margin for the solver to react (`WALL_CLOCK_MARGIN`, `REACTION_SECONDS`); a search the
+clock cuts short (a loaded or slow machine) may not reproduce, and the result says so
+(`Schedule.cut_by_clock`).
 """
 
 from __future__ import annotations
@@ -37,7 +40,10 @@ from apacc.sched.list_sched import list_schedule
 from apacc.sched.schedule import Schedule
 
 DETERMINISTIC_PER_SECOND = 0.5
-WALL_CLOCK_CAP = 4.0
+WALL_CLOCK_MARGIN = 0.05
+"""Fraction of the time limit kept back for CP-SAT to notice its deadline and return..."""
+REACTION_SECONDS = 0.3
+"""... and at least this much (what a loaded 2-core machine was measured to need)."""
 
 
 def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None = None,
@@ -51,6 +57,8 @@ def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None
     best bound any of them proves is kept (reproducibility: see the module docstring)."""
     if workers < 1:
         raise ValueError(f"workers must be at least 1, got {workers}")
+    deadline = time.monotonic() + time_limit - max(WALL_CLOCK_MARGIN * time_limit,
+                                                   min(REACTION_SECONDS, time_limit / 2))
     budget = machine.registers if registers is None else registers
     start = hint if hint is not None else list_schedule(g, machine, budget)
     start = replace(start, register={})
@@ -60,18 +68,19 @@ def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None
     model = _Model(g, machine, budget, start)
     with timed(time_limit, "CP-SAT", quiet=log is None), \
             ThreadPoolExecutor(max_workers=workers) as pool:
-        searches = list(pool.map(lambda k: _search(model, seed + k, time_limit, log, k),
-                                 range(workers)))
+        searches = list(pool.map(
+            lambda k: _search(model, seed + k, time_limit, deadline, log, k), range(workers)))
     proven = max([start.bounds.value] + [s.bound for s in searches])
+    cut = any(s.cut for s in searches)
     found = [s for s in searches if s.length is not None and s.length < start.length]
     if not found:
         status = "optimal" if proven >= start.length else "list"
         return replace(start, scheduler="cpsat", status=status,
-                       best_bound=min(proven, start.length))
+                       best_bound=min(proven, start.length), cut_by_clock=cut)
     best = min(found, key=lambda s: s.length)
     return replace(start, length=best.length, cycle=best.cycle, scheduler="cpsat",
                    status="optimal" if proven >= best.length else "feasible",
-                   best_bound=min(proven, best.length))
+                   best_bound=min(proven, best.length), cut_by_clock=cut)
 
 
 @dataclass(frozen=True)
@@ -82,28 +91,34 @@ class _Search:
     length: int | None
     cycle: dict[int, int] | None
     bound: int
+    cut: bool = False  # stopped by the wall clock before its deterministic limit
 
 
-def _search(model: _Model, seed: int, time_limit: float, log: TextIO | None,
-            worker: int) -> _Search:
+def _search(model: _Model, seed: int, time_limit: float, deadline: float,
+            log: TextIO | None, worker: int) -> _Search:
     solver = cp_model.CpSolver()
     solver.parameters.num_workers = 1
     solver.parameters.random_seed = seed
     deterministic_limit = DETERMINISTIC_PER_SECOND * time_limit
     solver.parameters.max_deterministic_time = deterministic_limit
-    solver.parameters.max_time_in_seconds = WALL_CLOCK_CAP * time_limit
+    left = deadline - time.monotonic()
+    if left <= 0:
+        return _Search(None, None, 0, cut=True)
+    solver.parameters.max_time_in_seconds = left
     solver.parameters.infer_all_diffs = False
     status = solver.solve(model.model, _Progress(model, worker, log))
+    cut = (status != cp_model.OPTIMAL
+           and solver.response_proto.deterministic_time < deterministic_limit
+           and time.monotonic() >= deadline - 0.01 * time_limit)
+    if cut and log is not None:
+        print(f"cpsat: worker {worker} stopped by the wall clock at the {time_limit:g} s "
+              "limit: this result may not reproduce", file=log, flush=True)
     if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
-        return _Search(None, None, 0)
+        return _Search(None, None, 0, cut)
     length = int(solver.value(model.length))
-    if (log is not None and status != cp_model.OPTIMAL
-            and solver.response_proto.deterministic_time < deterministic_limit):
-        print(f"cpsat: worker {worker} stopped by the wall-clock cap after "
-              f"{WALL_CLOCK_CAP * time_limit:g} s: this result may not reproduce",
-              file=log, flush=True)
     bound = length if status == cp_model.OPTIMAL else _ceil(solver.best_objective_bound)
-    return _Search(length, {n: int(solver.value(s)) for n, s in model.start.items()}, bound)
+    return _Search(length, {n: int(solver.value(s)) for n, s in model.start.items()}, bound,
+                   cut)
 
 
 def _ceil(x: float) -> int:

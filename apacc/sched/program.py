@@ -149,7 +149,8 @@ def schedule(program: BlockProgram, machine: Machine = APAC, scheduler: str = "l
              log: TextIO | None = None) -> ProgramSchedule:
     """A verified schedule of every block of `program` (passes already run; cuts are
     spliced here), registers assigned; `ScheduleError` when the budget or the PM cannot
-    be met."""
+    be met.  CP-SAT's `time_limit` is shared by the blocks in proportion to their
+    scheduling graphs' sizes, so the whole program keeps to it."""
     if scheduler not in SCHEDULERS:
         raise ApaccError(f"unknown scheduler {scheduler!r} (known: {', '.join(SCHEDULERS)})")
     budget = machine.registers if registers is None else registers
@@ -158,9 +159,10 @@ def schedule(program: BlockProgram, machine: Machine = APAC, scheduler: str = "l
     if pool.size > budget:
         raise ScheduleError(f"register budget {budget} cannot be met: the program pins "
                             f"{pool.size} registers (constants and states)")
+    sizes = [len(g) for g, _ in graphs]
     blocks = tuple(_schedule_block(b, g, updates, pool, machine, scheduler, budget,
-                                   time_limit, log)
-                   for b, (g, updates) in zip(program.blocks, graphs, strict=True))
+                                   time_limit * size / sum(sizes), log)
+                   for b, (g, updates), size in zip(program.blocks, graphs, sizes, strict=True))
     result = ProgramSchedule(program.states, pool, blocks, budget)
     if result.words > machine.pm_words:
         raise ScheduleError(pm_overflow(result, machine))

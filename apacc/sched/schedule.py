@@ -54,6 +54,8 @@ class Schedule:
     status    -- "optimal" (length equals a proven bound), "feasible" (solver improved or
                  matched the list schedule without proof), or "list" (list schedule kept)
     best_bound -- the best proven lower bound on the length (>= bounds.value)
+    cut_by_clock -- a CP-SAT search was stopped by the wall-clock limit before its
+                 deterministic limit, so this result may not reproduce
 
     A body cycle holding an add or a mul is a type-1 word; every other cycle (IB reads,
     OB writes, the branch, or nothing) is a type-2 word.
@@ -67,6 +69,7 @@ class Schedule:
     status: str
     best_bound: int
     register: Mapping[int, int] = field(default_factory=dict)
+    cut_by_clock: bool = False
 
     @property
     def gap(self) -> float:

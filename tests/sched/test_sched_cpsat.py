@@ -3,11 +3,24 @@ worked out by hand, never longer than the list schedule, never below the bound, 
 valid, and reproducible.  Time limits stay at a few seconds."""
 
 import io
+import subprocess
+import sys
+import time
 
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from schedkit import chain, chains, graphs, independent, random_graph, schedule, tree
+from schedkit import (
+    allocate,
+    chain,
+    chains,
+    check,
+    graphs,
+    independent,
+    random_graph,
+    schedule,
+    tree,
+)
 
 from apacc.errors import ScheduleError
 from apacc.sched.cpsat import cpsat_schedule
@@ -102,3 +115,24 @@ def test_progress_is_logged():
 def test_workers_must_be_positive():
     with pytest.raises(ValueError):
         cpsat_schedule(tree(4), workers=0)
+
+
+def test_the_time_limit_holds_beside_cpu_bound_processes():
+    # Issue 11: --time-limit 60 took 244 s on a loaded machine.  Two busy processes take
+    # both cores; the whole call (list schedule, model, searches) must end within the
+    # limit plus 10 %, and say whether the clock cut the search short.
+    g = random_graph(21, ops=200, inputs=12, outputs=5)
+    busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(2)]
+    try:
+        began = time.monotonic()
+        s = cpsat_schedule(g, time_limit=6.0, workers=2)
+        elapsed = time.monotonic() - began
+    finally:
+        for p in busy:
+            p.kill()
+            p.wait()
+    assert elapsed <= 6.6
+    assert s.length <= list_schedule(g).length
+    check(g, allocate(g, s))
+    if s.status != "optimal":
+        assert s.cut_by_clock
