@@ -60,15 +60,25 @@ UNITS = ("add", "mul")
 PRESSURE_MARGIN = len(UNITS)
 """The budget binds when fewer registers are free than one type-1 word can claim."""
 
-STRATEGIES = ("height", "height, safe", "pressure", "in order")
+WINDOW_REACH = 3
+"""The "window" strategy issues no node further ahead of the first unissued node of the
+reference order than this many times (budget - the order's pressure + 1): nodes far ahead
+would hold registers that the nodes near the head need (measured on the Panda with
+on-chip sin/cos, examples/capacity/panda_none_chip.apl: 1133 cycles at 1x, 1000 at 2x,
+918 at 3x, 1013 at 4x; 2307 without a limit)."""
+
+STRATEGIES = ("height", "height, safe", "pressure", "window")
 """Tried in turn until one meets the register budget.  "height": height first, pressure
 only where the budget binds, a value counted from the cycle its write lands (exact, but
 a write may land when every register is taken: then this strategy gives up).  The others
 count a value from the cycle its op issues, so no write ever finds the registers full:
 "height, safe" as "height"; "pressure": register pressure first throughout, and an
-input is read only when no add or multiply can issue; "in order":
-the reference order one node at a time, which fits whenever the budget covers that
-order's own pressure (`reference_order`)."""
+input is read only when no add or multiply can issue; "window": as "height, safe", but
+a node of the reference order (`reference_order`) may issue ahead of the first unissued
+one only while the rest could still run in that order within the budget
+(`_ListScheduler._inside`), and not further ahead than `WINDOW_REACH` times the
+budget's margin over the order's pressure: it never gets stuck when the budget covers
+that pressure."""
 
 
 def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None = None
@@ -101,7 +111,7 @@ def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None 
 class _Shape:
     """What every run on one graph shares: the graph, the machine, the aim (the larger of
     the resource and critical-path bounds), each node's kind, distinct value operands,
-    readers and height."""
+    readers and height, and the reference order's pressure."""
 
     g: nx.DiGraph
     machine: Machine
@@ -110,13 +120,21 @@ class _Shape:
     operands: dict[int, list[int]]
     readers: dict[int, list[int]]
     height: dict[int, int]
+    profile: list[int]  # `reference_profile`
+    order: list[int]  # `reference_order`
+
+    @property
+    def reference(self) -> int:
+        """The reference order's pressure."""
+        return max(self.profile, default=0)
 
     @classmethod
     def of(cls, g: nx.DiGraph, machine: Machine, aim: int) -> _Shape:
         kind = {n: ir.op(g, n) for n in g.nodes if ir.op(g, n) != "const"}
         operands = {n: sorted({a for a in ir.args(g, n) if a in kind}) for n in kind}
         readers = {n: ir.users(g, n) for n in kind}
-        return cls(g, machine, aim, kind, operands, readers, heights(g, machine))
+        return cls(g, machine, aim, kind, operands, readers, heights(g, machine),
+                   reference_profile(g), reference_order(g))
 
     @property
     def floor(self) -> int:
@@ -171,7 +189,7 @@ def shortest_run(shape: _Shape, value_budget: int, top: int, bound: int
             if best_key is not None and best_key[0] <= bound:
                 break
         if budget == top:
-            steps = ladder(covered, shape.floor, reference_pressure(shape))
+            steps = ladder(covered, shape.floor, shape.reference)
     if best is None:
         raise failure or ScheduleError(
             f"register budget cannot be met: {value_budget} registers are left after the "
@@ -204,7 +222,7 @@ def _best_run(shape: _Shape, budget: int, bound: int
             continue
         finally:
             least = max(least, run.least_budget)
-        if strategy == "in order" or first[1] <= bound:
+        if first[1] <= bound:
             return first, least
         again_run = _ListScheduler(shape, budget, strategy,
                                    justified_heights(shape, *first))
@@ -242,8 +260,14 @@ class _ListScheduler:
         self.least_budget = 0  # the least budget at which every decision so far is the same
         self.count_from_write = strategy == "height"
         self.lazy_reads = strategy == "pressure"
-        self.order = reference_order(g) if strategy == "in order" else []
-        self.next_in_order = 0
+        self.order = shape.order if strategy == "window" else []
+        self.position = {n: i for i, n in enumerate(self.order)}
+        self.head = 0  # the first unissued node of `order`
+        self.furthest = -1  # the furthest position of `order` issued
+        self.profile_max = _RangeMax(shape.profile) if self.order else None
+        self.reference = shape.reference
+        if self.order:
+            self.least_budget = value_budget  # `_inside` depends on the budget itself
         self.kind, self.operands, self.readers = shape.kind, shape.operands, shape.readers
         self.readers_left = {n: len(self.readers[n]) for n in self.kind}
         self.operands_left = {n: len(self.operands[n]) for n in self.kind}
@@ -298,8 +322,6 @@ class _ListScheduler:
         most urgent op when it is urgent, else keep both units busy, else read an input
         rather than run a lone op, else run a balanced lone op rather than only write.
         (The "pressure" strategy reads inputs only when no add or multiply can issue.)"""
-        if self.order:
-            return self._in_order(t)
         type1, type2 = self._type1_word(t), self._type2_word(t)
         if not type1 or not type2:
             return type1 or type2
@@ -315,17 +337,6 @@ class _ListScheduler:
         if any(self.kind[n] == "input" for n in type2):
             return type2
         return type1 if self._balanced(type1) else type2
-
-    def _in_order(self, t: int) -> list[int]:
-        """The next nodes of the reference order, as many as one word takes, if ready."""
-        word: list[int] = []
-        while self.next_in_order < len(self.order):
-            n = self.order[self.next_in_order]
-            if not (_one_word([*word, n], self.kind) and self._can_issue(n, word, t)):
-                break
-            word.append(n)
-            self.next_in_order += 1
-        return word
 
     def _can_issue(self, n: int, word: list[int], t: int) -> bool:
         """Could n issue at t beside `word`: operands ready, a bus slot, registers?"""
@@ -379,7 +390,7 @@ class _ListScheduler:
                 beside[a] = beside.get(a, 0) + 1
         best, best_key = None, None
         for _, n in heap:
-            if n in self.cycle:
+            if n in self.cycle or not self._inside(n):
                 continue
             net = 1 - sum(1 for a in self.operands[n]
                           if self.readers_left[a] == 1 + beside.get(a, 0))
@@ -389,9 +400,34 @@ class _ListScheduler:
         return best if best is not None and self._can_issue(best, word, t) else None
 
     def _top(self, heap: list) -> int | None:
+        """The heap's first unissued node (the first inside the window, if there is one)."""
         while heap and heap[0][1] in self.cycle:
             heapq.heappop(heap)
-        return heap[0][1] if heap else None
+        if not self.order or not heap:
+            return heap[0][1] if heap else None
+        inside = [entry for entry in heap
+                  if entry[1] not in self.cycle and self._inside(entry[1])]
+        return min(inside)[1] if inside else None
+
+    def _inside(self, n: int) -> bool:
+        """May n issue now?  Always, except for "window": the nodes of the reference order
+        before `head` have issued, and E, the issued nodes after it.  Running the rest in
+        that order, one node at a time, never has more values live than the profile's
+        after the same node plus |E| (E's values at the most), and from the furthest
+        node of E on no more than the profile's.  So n may issue when it is the head, or
+        when the profile's maximum over [head, furthest position of E and n) plus |E| + 1
+        fits the budget: then the head can always issue next, and the run never gets
+        stuck while the budget covers the reference order's pressure."""
+        if not self.order:
+            return True
+        p = self.position[n]
+        if p == self.head:
+            return True
+        if p >= self.head + WINDOW_REACH * (self.value_budget - self.reference + 1):
+            return False
+        issued_beyond = len(self.cycle) - self.head
+        peak = self.profile_max(self.head, max(p, self.furthest) + 1)
+        return peak + issued_beyond + 1 <= self.value_budget
 
     # ---------------------------------------------------------------- measures
 
@@ -457,6 +493,10 @@ class _ListScheduler:
         kind = self.kind[n]
         self.cycle[n] = t
         self.remaining[kind] -= 1
+        if self.order:
+            self.furthest = max(self.furthest, self.position[n])
+            while self.head < len(self.order) and self.order[self.head] in self.cycle:
+                self.head += 1
         for a in self.operands[n]:
             self.readers_left[a] -= 1
             if self.readers_left[a] == 0:
@@ -498,22 +538,37 @@ def reference_order(g: nx.DiGraph) -> list[int]:
     return sorted((n for n in g.nodes if ir.op(g, n) != "const"), key=place)
 
 
-def reference_pressure(shape: _Shape) -> int:
-    """Values live at once when `reference_order` runs one node at a time (a value
-    nobody reads counted live to the end): the last strategy fits any budget this large."""
-    readers_left = {n: len(r) for n, r in shape.readers.items()}
-    live = peak = 0
-    for n in reference_order(shape.g):
-        for a in shape.operands[n]:
-            readers_left[a] -= 1
-            live -= readers_left[a] == 0
-        live += shape.kind[n] != "output"
-        peak = max(peak, live)
-    return peak
+def reference_profile(g: nx.DiGraph) -> list[int]:
+    """Values live after each node of `reference_order`, run one node at a time (a value
+    nobody reads counted live to the end); its maximum is the reference order's pressure,
+    which the "window" strategy fits."""
+    readers_left = {n: len(ir.users(g, n)) for n in g.nodes}
+    live = 0
+    profile = []
+    for n in reference_order(g):
+        for a in set(ir.args(g, n)):
+            if ir.op(g, a) != "const":
+                readers_left[a] -= 1
+                live -= readers_left[a] == 0
+        live += ir.op(g, n) != "output"
+        profile.append(live)
+    return profile
 
 
-def _one_word(nodes: list[int], kind: dict[int, str]) -> bool:
-    """Can `nodes` share one word: at most one of each kind, type 1 or type 2, not both?"""
-    kinds = [kind[n] for n in nodes]
-    type1 = sum(k in UNITS for k in kinds)
-    return len(set(kinds)) == len(kinds) and type1 in (0, len(kinds))
+class _RangeMax:
+    """Maxima of a fixed list over ranges [lo, hi) in O(1) (a sparse table)."""
+
+    def __init__(self, values: list[int]):
+        self.rows = [list(values)]
+        width = 1
+        while 2 * width <= len(values):
+            last = self.rows[-1]
+            self.rows.append([max(last[i], last[i + width])
+                              for i in range(len(values) - 2 * width + 1)])
+            width *= 2
+
+    def __call__(self, lo: int, hi: int) -> int:
+        if hi <= lo:
+            return 0
+        k = (hi - lo).bit_length() - 1
+        return max(self.rows[k][lo], self.rows[k][hi - (1 << k)])
