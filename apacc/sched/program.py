@@ -183,8 +183,12 @@ def pm_overflow(result: ProgramSchedule, machine: Machine) -> str:
         hint = ("no schedule of these blocks fits: compute less on the APAC (e.g. sin/cos "
                 "from the host, apacc gen --sincos host) or move work to the host")
     else:
+        more = (f"more --registers (the budget is {result.budget} of {machine.registers})"
+                if result.budget < machine.registers else
+                "fewer values live at once (sin/cos from the host), so that the list "
+                "scheduler need not wait for registers")
         hint = (f"a schedule at the lower bound would fit ({least} words): try "
-                "--scheduler cpsat, or more --registers if the budget binds")
+                f"--scheduler cpsat, or {more}")
     return (f"the program needs {result.words} words ({prologue} prologue loads for "
             f"{constants} constants and the states, {used}"
             f"{', the jump back' if jump else ''}); the PM holds {machine.pm_words}; at "

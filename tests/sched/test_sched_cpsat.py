@@ -22,6 +22,7 @@ from schedkit import (
     tree,
 )
 
+from apacc.compiler import solver_status
 from apacc.errors import ScheduleError
 from apacc.sched.cpsat import cpsat_schedule
 from apacc.sched.list_sched import list_schedule
@@ -136,3 +137,4 @@ def test_the_time_limit_holds_beside_cpu_bound_processes():
     check(g, allocate(g, s))
     if s.status != "optimal":
         assert s.cut_by_clock
+        assert solver_status(s) == f"{s.status}, cut by the wall clock"
