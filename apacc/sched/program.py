@@ -150,7 +150,8 @@ def schedule(program: BlockProgram, machine: Machine = APAC, scheduler: str = "l
              log: TextIO | None = None) -> ProgramSchedule:
     """A verified schedule of every block of `program` (passes already run; cuts are
     spliced here), registers assigned; `ScheduleError` when the budget or the PM cannot
-    be met."""
+    be met.  CP-SAT's `time_limit` is shared by the blocks in proportion to their
+    scheduling graphs' sizes, so the whole program keeps to it."""
     if scheduler not in SCHEDULERS:
         raise ApaccError(f"unknown scheduler {scheduler!r} (known: {', '.join(SCHEDULERS)})")
     budget = machine.registers if registers is None else registers
@@ -159,16 +160,40 @@ def schedule(program: BlockProgram, machine: Machine = APAC, scheduler: str = "l
     if pool.size > budget:
         raise ScheduleError(f"register budget {budget} cannot be met: the program pins "
                             f"{pool.size} registers (constants and states)")
+    sizes = [len(g) for g, _ in graphs]
     blocks = tuple(_schedule_block(b, g, updates, pool, machine, scheduler, budget,
-                                   time_limit, log)
-                   for b, (g, updates) in zip(program.blocks, graphs, strict=True))
+                                   time_limit * size / sum(sizes), log)
+                   for b, (g, updates), size in zip(program.blocks, graphs, sizes, strict=True))
     result = ProgramSchedule(program.states, pool, blocks, budget)
     if result.words > machine.pm_words:
-        raise ScheduleError(f"the program needs {result.words} words ({len(pool.loads)} "
-                            f"prologue + {result.words - len(pool.loads)} in blocks); the "
-                            f"PM holds {machine.pm_words}")
+        raise ScheduleError(pm_overflow(result, machine))
     check_schedule(result, machine)
     return result
+
+
+def pm_overflow(result: ProgramSchedule, machine: Machine) -> str:
+    """The one-line error of a program whose words do not fit the PM: the words needed,
+    what used them, the least any schedule of these blocks needs, and a hint."""
+    prologue = len(result.pool.loads)
+    jump = len(result.blocks) > 1
+    least = prologue + jump + sum(b.schedule.bounds.value for b in result.blocks)
+    used = ", ".join(f"{b.name} block {b.schedule.length} (lower bound "
+                     f"{b.schedule.bounds.value})" for b in result.blocks)
+    constants = sum(p.what == "constant" for p in result.pool.entries)
+    if least > machine.pm_words:
+        hint = ("no schedule of these blocks fits: compute less on the APAC (e.g. sin/cos "
+                "from the host, apacc gen --sincos host) or move work to the host")
+    else:
+        more = (f"more --registers (the budget is {result.budget} of {machine.registers})"
+                if result.budget < machine.registers else
+                "fewer values live at once (sin/cos from the host), so that the list "
+                "scheduler need not wait for registers")
+        hint = (f"a schedule at the lower bound would fit ({least} words): try "
+                f"--scheduler cpsat, or {more}")
+    return (f"the program needs {result.words} words ({prologue} prologue loads for "
+            f"{constants} constants and the states, {used}"
+            f"{', the jump back' if jump else ''}); the PM holds {machine.pm_words}; at "
+            f"least {least} words whatever the schedule; hint: {hint}")
 
 
 def scheduling_graph(block: Block, states: tuple[StateVar, ...]

@@ -6,7 +6,7 @@ when the budget binds it delays ops rather than failing."""
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from schedkit import chain, chains, graphs, independent, random_graph, schedule
+from schedkit import chain, chains, graphs, independent, random_graph, schedule, scheduled
 
 from apacc.errors import ScheduleError
 from apacc.ir import graph as ir
@@ -91,9 +91,26 @@ def test_too_many_constants_for_the_budget():
 
 
 def test_program_memory_overflow_names_the_count():
-    with pytest.raises(ScheduleError, match=r"needs 33 words \(1 prologue \+ 32 in blocks\); "
-                                            r"the PM holds 20"):
+    with pytest.raises(ScheduleError) as e:
         schedule(chain(6), Machine(pm_words=20))
+    assert e.value.message == (
+        "the program needs 33 words (1 prologue loads for 1 constants and the states, "
+        "setpoint block 32 (lower bound 32)); the PM holds 20; at least 33 words whatever "
+        "the schedule; hint: no schedule of these blocks fits: compute less on the APAC "
+        "(e.g. sin/cos from the host, apacc gen --sincos host) or move work to the host")
+
+
+def test_program_memory_overflow_that_a_better_schedule_could_fit_says_so():
+    g = random_graph(7, ops=30, inputs=5, outputs=3, locality=10)
+    program = scheduled(g)
+    s = program.blocks[0].schedule
+    assert s.length > s.bounds.value
+    least = program.words - s.length + s.bounds.value
+    with pytest.raises(ScheduleError, match=rf"needs {program.words} words .* at least "
+                                            rf"{least} words whatever the schedule; hint: a "
+                                            r"schedule at the lower bound would fit .*"
+                                            r"--scheduler cpsat"):
+        schedule(g, Machine(pm_words=program.words - 1))
 
 
 def test_same_graph_same_schedule():
@@ -106,3 +123,28 @@ def test_machine_timing_is_read_from_the_machine():
     slow = Machine(au_stages=6, mu_stages=6)
     s = schedule(chain(4), slow)
     assert s.length == 1 + 4 * slow.mu_latency + 1
+
+
+
+@settings(max_examples=40, deadline=None)
+@given(graphs(max_ops=120), st.integers(0, 40), st.integers(1, 40))
+def test_more_registers_never_give_a_longer_schedule(g, few, more):
+    """Issue 11: a larger budget is met whenever a smaller one is, never by a longer
+    schedule, and the schedule fits the budget it was made for."""
+    few = min(256, len(ir.constants(g)) + few)
+    many = min(256, few + more)
+    try:
+        tight = schedule(g, registers=few)
+    except ScheduleError:
+        return
+    loose = schedule(g, registers=many)
+    assert loose.length <= tight.length
+    assert len(set(loose.register.values())) <= many
+
+
+@pytest.mark.parametrize(("seed", "few", "more"), [(2, 31, 33), (3, 21, 23), (5, 33, 35)])
+def test_budget_anomalies_of_the_greedy_run_are_gone(seed, few, more):
+    # the greedy run alone gave these graphs a longer schedule with two more registers
+    # (98 -> 99, 107 -> 109, 96 -> 97 cycles)
+    g = random_graph(seed, ops=150, inputs=10, outputs=4, locality=30)
+    assert list_schedule(g, registers=more).length <= list_schedule(g, registers=few).length
