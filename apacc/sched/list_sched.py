@@ -86,20 +86,32 @@ def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None 
     bounds = lower_bounds(g, machine)
     aim = max(bounds.resource, bounds.critical_path)
     setting = (g, machine, budget - len(constants), aim)
-    cycle, length = _best_run(setting, bounds.value)
+    first, *others = tie_breaks(g)
+    cycle, length = _best_run(setting, bounds.value, first)
+    for tie in others:  # the first of the shortest: by id when the others gain nothing
+        if length <= bounds.value:
+            break
+        try:
+            run = _best_run(setting, bounds.value, tie)
+        except ScheduleError:
+            continue
+        if run[1] < length:
+            cycle, length = run
     status = "optimal" if length == bounds.value else "list"
     return Schedule(length=length, cycle=cycle, constants=constants, bounds=bounds,
                     scheduler="list", status=status, best_bound=bounds.value)
 
 
-def _best_run(setting: tuple, bound: int) -> tuple[dict[int, int], int]:
+def _best_run(setting: tuple, bound: int, tie: dict[int, int]
+              ) -> tuple[dict[int, int], int]:
     """The shorter of the height run and the justified run (not needed when the first
-    meets `bound`) of the first strategy that meets the budget."""
+    meets `bound`) of the first strategy that meets the budget, equally tall ops ranked
+    by `tie`."""
     g, machine = setting[0], setting[1]
     failure = None
     for strategy in STRATEGIES:
         try:
-            first = _ListScheduler(*setting, strategy, heights(g, machine)).schedule()
+            first = _ListScheduler(*setting, strategy, heights(g, machine), tie).schedule()
         except ScheduleError as e:
             failure = e
             continue
@@ -107,7 +119,7 @@ def _best_run(setting: tuple, bound: int) -> tuple[dict[int, int], int]:
             return first
         try:
             again = _ListScheduler(*setting, strategy,
-                                   justified_heights(g, machine, *first)).schedule()
+                                   justified_heights(g, machine, *first), tie).schedule()
         except ScheduleError:
             return first
         return again if again[1] < first[1] else first
@@ -132,9 +144,9 @@ class _ListScheduler:
     """The state of one list-scheduling run; `schedule()` runs it."""
 
     def __init__(self, g: nx.DiGraph, machine: Machine, value_budget: int, aim: int,
-                 strategy: str, height: dict[int, int]):
+                 strategy: str, height: dict[int, int], tie: dict[int, int]):
         self.g, self.machine, self.value_budget = g, machine, value_budget
-        self.aim, self.height = aim, height
+        self.aim, self.height, self.tie = aim, height, tie
         self.margin = value_budget + 1 if strategy == "pressure" else PRESSURE_MARGIN
         self.count_from_write = strategy == "height"
         self.lazy_reads = strategy == "pressure"
@@ -150,7 +162,7 @@ class _ListScheduler:
         self.remaining = Counter(self.kind.values())
         self.cycle: dict[int, int] = {}
         self.ready: dict[str, list] = {"add": [], "mul": [], "output": []}
-        self.unread = [(-self.height[n], n) for n in ir.inputs(g)]
+        self.unread = [(self.rank(n), n) for n in ir.inputs(g)]
         heapq.heapify(self.unread)
         self.in_flight: list[tuple[int, int]] = []  # (ready cycle, node)
         self.occupied = 0  # values whose register is claimed
@@ -282,7 +294,7 @@ class _ListScheduler:
                 continue
             net = 1 - sum(1 for a in self.operands[n]
                           if self.readers_left[a] == 1 + beside.get(a, 0))
-            key = (net, -self.height[n], n)
+            key = (net, *self.rank(n))
             if net <= room and (best_key is None or key < best_key):
                 best, best_key = n, key
         return best if best is not None and self._can_issue(best, word, t) else None
@@ -293,6 +305,12 @@ class _ListScheduler:
         return heap[0][1] if heap else None
 
     # ---------------------------------------------------------------- measures
+
+    def rank(self, n: int) -> tuple[int, int, int]:
+        """The order ready ops and unread inputs are served in, first first: the tallest
+        (the longest chain to the end of the body), then the larger `tie`, then the
+        lowest id."""
+        return (-self.height[n], -self.tie.get(n, 0), n)
 
     def _free(self) -> int:
         return self.value_budget - self.occupied
@@ -337,7 +355,7 @@ class _ListScheduler:
 
     def _make_ready(self, n: int) -> None:
         kind = self.kind[n]
-        key = (self.ready_at[n], n) if kind == "output" else (-self.height[n], n)
+        key = (self.ready_at[n], n) if kind == "output" else self.rank(n)
         heapq.heappush(self.ready[kind], (key, n))
 
     def _issue(self, n: int, t: int) -> None:
@@ -365,6 +383,28 @@ class _ListScheduler:
             self.ready_at[u] = max(self.ready_at[u], available)
             if self.operands_left[u] == 0:
                 heapq.heappush(self.in_flight, (self.ready_at[u], u))
+
+
+def tie_breaks(g: nx.DiGraph) -> tuple[dict[int, int], ...]:
+    """The ways equally tall ops are ranked, one list-scheduling run each (the shortest
+    is kept): by id alone; the op with more readers first; the op more adds and
+    multiplies depend on first; the op more nodes of any kind depend on first.  The last
+    three start the work that opens the most other work, so the units are fed early and
+    the end of the body is left the shortest tail: 303 -> 300 cycles on
+    examples/ne_dynamics.apl.  No one order is best on every program (each alone made
+    some of the generated arms of bench/gen_bench.py longer), so all are run."""
+    index = {n: i for i, n in enumerate(g.nodes)}
+    units = sum(1 << index[n] for n in g.nodes if ir.op(g, n) in UNITS)
+    below: dict[int, int] = {}
+    for n in reversed(ir.topological(g)):
+        mask = 0
+        for u in ir.users(g, n):
+            mask |= below[u] | 1 << index[u]
+        below[n] = mask
+    scheduled = [n for n in below if ir.op(g, n) != "const"]
+    return ({}, {n: len(ir.users(g, n)) for n in scheduled},
+            {n: (below[n] & units).bit_count() for n in scheduled},
+            {n: below[n].bit_count() for n in scheduled})
 
 
 def reference_order(g: nx.DiGraph) -> list[int]:

@@ -73,7 +73,7 @@ def test_compile_stats_list_the_dropped_inputs(example, tmp_path, capsys):
     out = capsys.readouterr().out
     assert ("inputs        40 read per set point; not read (no output depends on them; a CSV "
             "may still carry them): c[1], s[1]") in out
-    assert "(list scheduler, not proven optimal)" in out  # 303 cycles, bound 299
+    assert "(list scheduler, not proven optimal)" in out  # 300 cycles, bound 299
 
 
 def test_the_notebook_api_takes_every_declared_input(program, declared):

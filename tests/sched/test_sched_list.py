@@ -3,6 +3,7 @@ independent verifier, whatever the graph and the register budget; it is never be
 lower bound, optimal on shapes whose optimum is worked out by hand, deterministic, and
 when the budget binds it delays ops rather than failing."""
 
+import networkx as nx
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -10,8 +11,9 @@ from schedkit import chain, chains, graphs, independent, random_graph, schedule
 
 from apacc.errors import ScheduleError
 from apacc.ir import graph as ir
-from apacc.machine import Machine
-from apacc.sched.list_sched import list_schedule, reference_order
+from apacc.machine import APAC, Machine
+from apacc.sched.bounds import heights, lower_bounds
+from apacc.sched.list_sched import _best_run, list_schedule, reference_order, tie_breaks
 
 
 @settings(max_examples=60, deadline=None)
@@ -106,3 +108,49 @@ def test_machine_timing_is_read_from_the_machine():
     slow = Machine(au_stages=6, mu_stages=6)
     s = schedule(chain(4), slow)
     assert s.length == 1 + 4 * slow.mu_latency + 1
+
+
+
+def fan_out_graph() -> tuple[nx.DiGraph, int, int]:
+    """Two equally tall multiplies of one input: `narrow` (the lower id) feeds one add,
+    `wide` feeds three; each add goes to its own output."""
+    g = ir.new_graph()
+    x = ir.add_node(g, "input", name="x")
+    k = ir.add_node(g, "const", value=3.0, name="k")
+    narrow = ir.add_node(g, "mul", (x, k))
+    wide = ir.add_node(g, "mul", (x, x))
+    for i, m in enumerate((narrow, wide, wide, wide)):
+        ir.add_node(g, "output", (ir.add_node(g, "add", (m, x)),), name=f"y{i}")
+    return g, narrow, wide
+
+
+def test_tie_breaks_rank_by_id_by_readers_and_by_the_work_that_depends_on_a_node():
+    g, narrow, wide = fan_out_graph()
+    by_id, readers, units, reach = tie_breaks(g)
+    assert by_id == {}
+    assert (readers[narrow], readers[wide]) == (1, 3)
+    assert (units[narrow], units[wide]) == (1, 3)  # adds and multiplies only
+    assert (reach[narrow], reach[wide]) == (2, 6)  # and the outputs
+    assert (units[ir.inputs(g)[0]], reach[ir.inputs(g)[0]]) == (6, 10)
+    assert set(reach) == set(units) == set(readers) == {
+        n for n in g.nodes if ir.op(g, n) != "const"}
+
+
+def test_of_equally_tall_ops_the_one_more_work_depends_on_issues_first():
+    g, narrow, wide = fan_out_graph()
+    tall = heights(g)
+    assert tall[narrow] == tall[wide]  # both ready once x is read, equally tall
+    setting = (g, APAC, APAC.registers - 1, 0)
+    for tie, first in zip(tie_breaks(g), (narrow, wide, wide, wide), strict=True):
+        cycle, _ = _best_run(setting, 0, tie)
+        assert min((narrow, wide), key=cycle.get) == first
+
+
+@settings(max_examples=30, deadline=None)
+@given(graphs(max_ops=150))
+def test_the_kept_schedule_is_never_longer_than_the_run_by_id(g):
+    bounds = lower_bounds(g)
+    aim = max(bounds.resource, bounds.critical_path)
+    by_id = _best_run((g, APAC, APAC.registers - len(ir.constants(g)), aim),
+                      bounds.value, tie_breaks(g)[0])
+    assert list_schedule(g).length <= by_id[1]
