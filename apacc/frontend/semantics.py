@@ -25,6 +25,7 @@ from apacc.diagnostics import Diagnostics
 from apacc.frontend import algebra, ast, consteval, pretty
 from apacc.frontend.algebra import SCALAR, TypeMismatch, Value
 from apacc.frontend.consteval import ConstError, Known
+from apacc.frontend.crosses import CrossProducts
 from apacc.frontend.defines import Defines
 from apacc.frontend.emitter import Emitter, Folding
 from apacc.frontend.symbols import (
@@ -69,6 +70,7 @@ class Elaborator:
         self.diags = diags
         self.emit = emit
         self.scalars = Folding(emit)
+        self.crosses = CrossProducts(self.scalars)
         self.defines = defines
         self.globals = Scope(None)
         self.calls: list[tuple[ast.Def, ast.Pos]] = []
@@ -107,6 +109,7 @@ class Elaborator:
     # ---- program ---------------------------------------------------------------------
 
     def run(self, program: ast.Module) -> None:
+        self.crosses.enable(program)
         try:
             self.block(program.body, self.globals)
         except TooLarge:
@@ -579,7 +582,9 @@ class Elaborator:
                 return self.name(e, name, scope)
             case ast.Binary(op, left, right):
                 x, y = self.values(scope, left, right)
-                ops = {"+": algebra.add, "-": algebra.sub, "*": algebra.mul, "/": algebra.div}
+                if op == "+":
+                    return self.crosses.add(x, y, left, right)
+                ops = {"-": algebra.sub, "*": algebra.mul, "/": algebra.div}
                 return ops[op](s, x, y)
             case ast.Neg(operand):
                 (x,) = self.values(scope, operand)
@@ -739,8 +744,10 @@ class Elaborator:
         if e.func in ALGEBRA:
             self._arity(e, e.func, ALGEBRA[e.func])
             args = self.values(scope, *e.args)
-            if e.func in ("cross", "dot"):
-                return getattr(algebra, e.func)(self.scalars, *args)
+            if e.func == "cross":
+                return self.crosses.cross(*args)
+            if e.func == "dot":
+                return algebra.dot(self.scalars, *args)
             return getattr(algebra, e.func)(*args)
         functions = [n for n in scope.visible() if scope.lookup(n).kind == "function"]
         self.error(e.pos, f"undefined function '{e.func}'",

@@ -22,8 +22,10 @@ CHECK_TAU = np.array([0.617168908, 32.5002577, -4.01923225, 3.53901577e-3, -2.31
 KP, KV = 100.0, 20.0
 
 # The structural cost of the example as written, before any pass (x - y is an add and a
-# negation, a*0 a multiply): the numbers the IR passes start from.
-RAW_COUNTS = {"mul_ops": 1062, "add_ops": 705, "neg_ops": 189, "inputs": 42, "outputs": 6}
+# negation, a*0 a multiply): the numbers the IR passes start from.  They include the
+# written-out w x (w x r) of each link, dead once the lowering has made it and the
+# w' x r beside it one matrix U r (apacc/frontend/crosses.py); dce removes them.
+RAW_COUNTS = {"mul_ops": 1350, "add_ops": 903, "neg_ops": 225, "inputs": 42, "outputs": 6}
 
 
 def inputs_of(q, qd, q_d, qd_d, qdd_d) -> dict[str, np.ndarray]:
