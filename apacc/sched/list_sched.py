@@ -100,8 +100,20 @@ def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None 
                             f"{len(constants)} constants, each in its own register")
     bounds = lower_bounds(g, machine)
     shape = _Shape.of(g, machine, max(bounds.resource, bounds.critical_path))
-    cycle, length = shortest_run(shape, budget - len(constants),
-                                 machine.registers - len(constants), bounds.value)
+    value_budget, top = budget - len(constants), machine.registers - len(constants)
+    first, *others = tie_breaks(g)
+    cycle, length = shortest_run(shape, value_budget, top, bounds.value, first)
+    key = (length, most_live(cycle_intervals(g, cycle, machine)))
+    for tie in others:  # the shortest, then the fewest registers, then the first
+        if length <= bounds.value:
+            break
+        try:
+            run = shortest_run(shape, value_budget, top, bounds.value, tie)
+        except ScheduleError:
+            continue
+        run_key = (run[1], most_live(cycle_intervals(g, run[0], machine)))
+        if run_key < key:
+            (cycle, length), key = run, run_key
     status = "optimal" if length == bounds.value else "list"
     return Schedule(length=length, cycle=cycle, constants=constants, bounds=bounds,
                     scheduler="list", status=status, best_bound=bounds.value)
@@ -152,8 +164,8 @@ def ladder(top_least: int, floor: int, reference: int) -> list[int]:
     return sorted((b for b in steps if floor <= b < top_least), reverse=True)
 
 
-def shortest_run(shape: _Shape, value_budget: int, top: int, bound: int
-                 ) -> tuple[dict[int, int], int]:
+def shortest_run(shape: _Shape, value_budget: int, top: int, bound: int,
+                 tie: dict[int, int]) -> tuple[dict[int, int], int]:
     """The shortest run that fits `value_budget` value registers, from a family of runs
     fixed by the graph alone: `_best_run` at the machine's budget `top` and at each
     budget of `ladder` below the least budget that top run depends on.  A run fits
@@ -179,7 +191,7 @@ def shortest_run(shape: _Shape, value_budget: int, top: int, bound: int
         if covered is not None and budget >= covered:
             continue
         try:
-            run, covered = _best_run(shape, budget, bound)
+            run, covered = _best_run(shape, budget, bound, tie)
         except _Failed as e:
             failure, covered = failure or e.error, e.least
         else:
@@ -205,16 +217,16 @@ class _Failed(Exception):
         self.error, self.least = error, least
 
 
-def _best_run(shape: _Shape, budget: int, bound: int
+def _best_run(shape: _Shape, budget: int, bound: int, tie: dict[int, int]
               ) -> tuple[tuple[dict[int, int], int], int]:
     """((cycles, length), least budget making the same decisions) at value budget
     `budget`: the shorter of the height run and the justified run (not needed when the
-    first meets `bound`) of the first strategy that meets the budget; `_Failed` when
-    none does."""
+    first meets `bound`) of the first strategy that meets the budget, equally tall ops
+    ranked by `tie`; `_Failed` when none does."""
     failure = None
     least = 0
     for strategy in STRATEGIES:
-        run = _ListScheduler(shape, budget, strategy, shape.height)
+        run = _ListScheduler(shape, budget, strategy, shape.height, tie)
         try:
             first = run.schedule()
         except ScheduleError as e:
@@ -225,7 +237,7 @@ def _best_run(shape: _Shape, budget: int, bound: int
         if first[1] <= bound:
             return first, least
         again_run = _ListScheduler(shape, budget, strategy,
-                                   justified_heights(shape, *first))
+                                   justified_heights(shape, *first), tie)
         try:
             again = again_run.schedule()
         except ScheduleError:
@@ -252,10 +264,10 @@ class _ListScheduler:
     """The state of one list-scheduling run; `schedule()` runs it."""
 
     def __init__(self, shape: _Shape, value_budget: int, strategy: str,
-                 height: dict[int, int]):
+                 height: dict[int, int], tie: dict[int, int]):
         g = shape.g
         self.machine, self.value_budget = shape.machine, value_budget
-        self.aim, self.height = shape.aim, height
+        self.aim, self.height, self.tie = shape.aim, height, tie
         self.always_binding = strategy == "pressure"
         self.least_budget = 0  # the least budget at which every decision so far is the same
         self.count_from_write = strategy == "height"
@@ -275,7 +287,7 @@ class _ListScheduler:
         self.remaining = Counter(self.kind.values())
         self.cycle: dict[int, int] = {}
         self.ready: dict[str, list] = {"add": [], "mul": [], "output": []}
-        self.unread = [(-self.height[n], n) for n in ir.inputs(g)]
+        self.unread = [(self.rank(n), n) for n in ir.inputs(g)]
         heapq.heapify(self.unread)
         self.in_flight: list[tuple[int, int]] = []  # (ready cycle, node)
         self.occupied = 0  # values whose register is claimed
@@ -394,7 +406,7 @@ class _ListScheduler:
                 continue
             net = 1 - sum(1 for a in self.operands[n]
                           if self.readers_left[a] == 1 + beside.get(a, 0))
-            key = (net, -self.height[n], n)
+            key = (net, *self.rank(n))
             if self._fits(claimed + net) and (best_key is None or key < best_key):
                 best, best_key = n, key
         return best if best is not None and self._can_issue(best, word, t) else None
@@ -430,6 +442,12 @@ class _ListScheduler:
         return peak + issued_beyond + 1 <= self.value_budget
 
     # ---------------------------------------------------------------- measures
+
+    def rank(self, n: int) -> tuple[int, int, int]:
+        """The order ready ops and unread inputs are served in, first first: the tallest
+        (the longest chain to the end of the body), then the larger `tie`, then the
+        lowest id."""
+        return (-self.height[n], -self.tie.get(n, 0), n)
 
     def _free(self) -> int:
         return self.value_budget - self.occupied
@@ -486,7 +504,7 @@ class _ListScheduler:
 
     def _make_ready(self, n: int) -> None:
         kind = self.kind[n]
-        key = (self.ready_at[n], n) if kind == "output" else (-self.height[n], n)
+        key = (self.ready_at[n], n) if kind == "output" else self.rank(n)
         heapq.heappush(self.ready[kind], (key, n))
 
     def _issue(self, n: int, t: int) -> None:
@@ -518,6 +536,28 @@ class _ListScheduler:
             self.ready_at[u] = max(self.ready_at[u], available)
             if self.operands_left[u] == 0:
                 heapq.heappush(self.in_flight, (self.ready_at[u], u))
+
+
+def tie_breaks(g: nx.DiGraph) -> tuple[dict[int, int], ...]:
+    """The ways equally tall ops are ranked, one list-scheduling run each (the shortest
+    is kept): by id alone; the op with more readers first; the op more adds and
+    multiplies depend on first; the op more nodes of any kind depend on first.  The last
+    three start the work that opens the most other work, so the units are fed early and
+    the end of the body is left the shortest tail: 303 -> 300 cycles on
+    examples/ne_dynamics.apl.  No one order is best on every program (each alone made
+    some of the generated arms of bench/gen_bench.py longer), so all are run."""
+    index = {n: i for i, n in enumerate(g.nodes)}
+    units = sum(1 << index[n] for n in g.nodes if ir.op(g, n) in UNITS)
+    below: dict[int, int] = {}
+    for n in reversed(ir.topological(g)):
+        mask = 0
+        for u in ir.users(g, n):
+            mask |= below[u] | 1 << index[u]
+        below[n] = mask
+    scheduled = [n for n in below if ir.op(g, n) != "const"]
+    return ({}, {n: len(ir.users(g, n)) for n in scheduled},
+            {n: (below[n] & units).bit_count() for n in scheduled},
+            {n: below[n].bit_count() for n in scheduled})
 
 
 def reference_order(g: nx.DiGraph) -> list[int]:
