@@ -46,8 +46,17 @@ class Plan:
 
 
 def plan(g: nx.DiGraph) -> Plan:
-    """The evaluation plan of g (its inputs and outputs in node id order)."""
-    order = ir.topological(g)
+    """The evaluation plan of g (its inputs and outputs in node id order).  Only what an
+    output reads is evaluated: like the machine, which never runs a dead op, a dead node
+    cannot overflow."""
+    live: set[int] = set()
+    stack = ir.outputs(g)
+    while stack:
+        n = stack.pop()
+        if n not in live:
+            live.add(n)
+            stack.extend(ir.args(g, n))
+    order = [n for n in ir.topological(g) if n in live]
     index = {n: i for i, n in enumerate(order)}
     last: dict[int, int] = {}
     steps = []

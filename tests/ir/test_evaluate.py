@@ -121,3 +121,16 @@ def test_apac_is_close_to_float64(g, seed):
     for name in exact:
         err = np.abs(arith.values(words[name]) - exact[name])
         assert np.all(err <= 1e-4 * (scale[name] + 1e-30))
+
+
+def test_a_dead_node_is_not_evaluated_so_it_cannot_overflow():
+    """Like the machine, which never runs a dead op: a product no output reads may
+    overflow float32 without an error (hypothesis found such a graph, where the simulator
+    ran and the evaluator raised)."""
+    g = ir.new_graph()
+    x = ir.add_node(g, "input", name="x")
+    big = ir.add_node(g, "const", value=3e38)
+    ir.add_node(g, "mul", (big, big))  # read by nothing
+    ir.add_node(g, "output", (ir.add_node(g, "add", (x, x)),), name="y")
+    assert arith.values(evaluate_apac(g, {"x": [1.5]})["y"]).tolist() == [3.0]
+    assert evaluate_float64(g, {"x": [1.5]})["y"].tolist() == [3.0]
