@@ -41,7 +41,7 @@ from apacc.sim.session import Session
 
 COEFFICIENT_SCHEMES = (("a0", "a1", "a2", "a3"), ("a", "b", "c", "d"))
 POSITION, RATE, TORQUE = "q", "qd", "tau"
-_ELEMENT = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)\[([1-9][0-9]*)\]\Z")
+ELEMENT = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)\[([1-9][0-9]*)\]\Z")  # NAME[i], i from 1
 
 
 @dataclass(frozen=True)
@@ -94,7 +94,7 @@ class ServoLayout:
         joint i's cubic a + b n + c n^2 + d n^3: `a0[i]` .. `a3[i]`, or `a[i]` .. `d[i]`),
         `tick` (`q[i]`, `qd[i]`) and `outputs` (`tau[i]`), each in the program's read or
         write order."""
-        bases = {m.group(1) for name in setpoint if (m := _ELEMENT.match(name))}
+        bases = {m.group(1) for name in setpoint if (m := ELEMENT.match(name))}
         scheme = next((names for names in COEFFICIENT_SCHEMES if bases <= set(names)),
                       COEFFICIENT_SCHEMES[0])
         where = {name: k for k, name in enumerate(scheme)}
@@ -126,7 +126,7 @@ class ServoLayout:
 def _elements(names: Sequence[str], bases: set[str], what: str) -> list[tuple[str, int]]:
     out = []
     for name in names:
-        m = _ELEMENT.match(name)
+        m = ELEMENT.match(name)
         if m is None or m.group(1) not in bases:
             raise ApaccError(f"servo layout: {what} {name!r} is not one of "
                              f"{', '.join(sorted(f'{b}[i]' for b in bases))}")
@@ -134,66 +134,43 @@ def _elements(names: Sequence[str], bases: set[str], what: str) -> list[tuple[st
     return out
 
 
-class ApacController:
-    """A compiled servo program on the simulated APAC, as a closed-loop controller.
+class ChipController:
+    """What both controllers on the simulated chip share: a simulation session on `image`
+    that has read its init stream and waits for the first set point, one tick's exchange of
+    words, and the ticks' machine time (`timing`).  `what` names the program in errors;
+    `every_tick_a_setpoint`: the program takes a set point every tick (a torque program),
+    so its worst set-point tick and worst other tick are both its worst tick."""
 
-    image   -- the servo program (`Image`): its init stream is fed at once; it must then
-               wait for a set point's words
-    layout  -- its read and write orders (default: `ServoLayout.from_image` for a compiled
-               block program, else `ServoLayout.standard()`)
-    refresh -- PM refresh on (the machine as built) or off (the paper's figures)
-    label   -- the name in reports (the paper's controller: "computed_torque")"""
+    every_tick_a_setpoint = False
 
-    def __init__(self, image: Image, layout: ServoLayout | None = None,
-                 machine: Machine = APAC, refresh: bool = True,
-                 label: str = "computed_torque"):
-        if layout is None:
-            layout = (ServoLayout.from_image(image) if image.metadata.get("blocks")
-                      else ServoLayout.standard())
-        self.layout = layout
+    def __init__(self, image: Image, machine: Machine, refresh: bool, label: str, what: str):
+        self.what = what
         self.machine = machine
         self.label = label
         self.session = Session(image, machine, refresh)
         if self.session.run_until_input() or not self.session.waiting:
-            raise ApaccError("servo program: it must read its constants and then wait for "
-                             "the first set point, writing nothing")
+            raise ApaccError(f"{what}: it must read its constants and then wait for the "
+                             "first set point, writing nothing")
         self.tick_cycles: list[int] = []
         self.segment_starts: list[bool] = []
-        self._in_segment = 0  # ticks run in the current segment
 
-    def __call__(self, tick: int, q, qd, setpoint: SetpointState) -> np.ndarray:
-        layout = self.layout
-        self._check_segment(setpoint)
-        words: list[int] = []
-        if setpoint.new_segment:
-            sent = np.asarray(setpoint.host_words, dtype=np.uint32)
-            words.extend(int(sent[i]) for i in layout.setpoint)
-        measured = {POSITION: arith.words(np.asarray(q, dtype=np.float64)),
-                    RATE: arith.words(np.asarray(qd, dtype=np.float64))}
-        words.extend(int(measured[kind][j]) for kind, j in layout.tick)
+    def _exchange(self, tick: int, words: list[int], outputs: Sequence[int],
+                  new_segment: bool) -> np.ndarray:
+        """Feed one tick's `words` and run to the next wait for input: the torques written,
+        float64, by joint (`outputs`: the joint of each word in write order)."""
         start = self.session.cycles
         self.session.feed(words)
         written = self.session.run_until_input()
         if not self.session.waiting:
-            raise ApaccError(f"servo program halted at tick {tick}")
-        if len(written) != layout.joints:
-            raise ApaccError(f"servo program wrote {len(written)} words at tick {tick}; a "
-                             f"tick writes {layout.joints} torques")
+            raise ApaccError(f"{self.what} halted at tick {tick}")
+        if len(written) != len(outputs):
+            raise ApaccError(f"{self.what} wrote {len(written)} words at tick {tick}; a "
+                             f"tick writes {len(outputs)} torques")
         self.tick_cycles.append(self.session.cycles - start)
-        self.segment_starts.append(setpoint.new_segment)
-        tau = np.empty(layout.joints)
-        tau[list(layout.outputs)] = arith.values(np.asarray(written, dtype=np.uint32))
+        self.segment_starts.append(new_segment)
+        tau = np.empty(len(outputs))
+        tau[list(outputs)] = arith.values(np.asarray(written, dtype=np.uint32))
         return tau
-
-    def _check_segment(self, setpoint: SetpointState) -> None:
-        """A program with a known tick count must get segments of exactly that many."""
-        ticks = self.layout.ticks
-        if ticks is not None:
-            early = setpoint.new_segment and self._in_segment not in (0, ticks)
-            if early or setpoint.tick_in_segment >= ticks:
-                raise ApaccError(f"servo program runs {ticks} ticks per set point; the "
-                                 f"trajectory's segments have a different number")
-        self._in_segment = 1 if setpoint.new_segment else self._in_segment + 1
 
     @property
     def cycles_per_tick(self) -> int | None:
@@ -210,10 +187,54 @@ class ApacController:
             return int(cycles[mask].max()) if mask.any() else None
 
         longest = worst(np.ones_like(first))
+        split = not self.every_tick_a_setpoint
         return {
             "cycles_per_tick": longest,
-            "cycles_per_setpoint_tick": worst(first),
-            "cycles_per_plain_tick": worst(~first),
+            "cycles_per_setpoint_tick": worst(first) if split else longest,
+            "cycles_per_plain_tick": worst(~first) if split else longest,
             "mean_cycles_per_tick": float(cycles.mean()) if cycles.size else None,
             "us_per_tick": None if longest is None else longest * self.machine.cycle_us,
         }
+
+
+class ApacController(ChipController):
+    """A compiled servo program on the simulated APAC, as a closed-loop controller.
+
+    image   -- the servo program (`Image`): its init stream is fed at once; it must then
+               wait for a set point's words
+    layout  -- its read and write orders (default: `ServoLayout.from_image` for a compiled
+               block program, else `ServoLayout.standard()`)
+    refresh -- PM refresh on (the machine as built) or off (the paper's figures)
+    label   -- the name in reports (the paper's controller: "computed_torque")"""
+
+    def __init__(self, image: Image, layout: ServoLayout | None = None,
+                 machine: Machine = APAC, refresh: bool = True,
+                 label: str = "computed_torque"):
+        if layout is None:
+            layout = (ServoLayout.from_image(image) if image.metadata.get("blocks")
+                      else ServoLayout.standard())
+        self.layout = layout
+        super().__init__(image, machine, refresh, label, "servo program")
+        self._in_segment = 0  # ticks run in the current segment
+
+    def __call__(self, tick: int, q, qd, setpoint: SetpointState) -> np.ndarray:
+        layout = self.layout
+        self._check_segment(setpoint)
+        words: list[int] = []
+        if setpoint.new_segment:
+            sent = np.asarray(setpoint.host_words, dtype=np.uint32)
+            words.extend(int(sent[i]) for i in layout.setpoint)
+        measured = {POSITION: arith.words(np.asarray(q, dtype=np.float64)),
+                    RATE: arith.words(np.asarray(qd, dtype=np.float64))}
+        words.extend(int(measured[kind][j]) for kind, j in layout.tick)
+        return self._exchange(tick, words, layout.outputs, setpoint.new_segment)
+
+    def _check_segment(self, setpoint: SetpointState) -> None:
+        """A program with a known tick count must get segments of exactly that many."""
+        ticks = self.layout.ticks
+        if ticks is not None:
+            early = setpoint.new_segment and self._in_segment not in (0, ticks)
+            if early or setpoint.tick_in_segment >= ticks:
+                raise ApaccError(f"servo program runs {ticks} ticks per set point; the "
+                                 f"trajectory's segments have a different number")
+        self._in_segment = 1 if setpoint.new_segment else self._in_segment + 1

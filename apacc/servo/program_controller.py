@@ -15,36 +15,35 @@ The simulator's cycles from one wait for input to the next are the tick's machin
 
 from __future__ import annotations
 
-import re
-
 import numpy as np
 
 from apacc import arith
 from apacc.backend.image import Image
 from apacc.errors import ApaccError
 from apacc.machine import APAC, Machine
+from apacc.servo.apac_controller import ELEMENT, ChipController
 from apacc.servo.controllers import KP, KV, SetpointState
-from apacc.sim.session import Session
 
-_ELEMENT = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)\[([1-9][0-9]*)\]\Z")
 KNOWN = ("q", "qd", "q_d", "qd_d", "qdd_d", "qdd", "c", "s", "sgn")
 
 
-class TorqueProgramController:
+class TorqueProgramController(ChipController):
     """A single-block torque program in the loop (module docstring)."""
+
+    every_tick_a_setpoint = True
 
     def __init__(self, image: Image, joints: int, machine: Machine = APAC,
                  refresh: bool = True, label: str = "computed_torque"):
         self.inputs = []
         for name in image.inputs:
-            m = _ELEMENT.match(name)
+            m = ELEMENT.match(name)
             if m is None or m.group(1) not in KNOWN or int(m.group(2)) > joints:
                 raise ApaccError(f"torque program: input {name!r} is not one of "
                                  f"{', '.join(f'{k}[i]' for k in KNOWN)} for {joints} joints")
             self.inputs.append((m.group(1), int(m.group(2)) - 1))
         outputs = []
         for name in image.outputs:
-            m = _ELEMENT.match(name)
+            m = ELEMENT.match(name)
             if m is None or m.group(1) != "tau":
                 raise ApaccError(f"torque program: output {name!r} is not tau[i]")
             outputs.append(int(m.group(2)) - 1)
@@ -52,13 +51,7 @@ class TorqueProgramController:
             raise ApaccError(f"torque program: it must write tau[1..{joints}], each once")
         self.outputs = outputs
         self.joints = joints
-        self.machine = machine
-        self.label = label
-        self.session = Session(image, machine, refresh)
-        if self.session.run_until_input() or not self.session.waiting:
-            raise ApaccError("torque program: it must read its constants and then wait for "
-                             "the first set point, writing nothing")
-        self.tick_cycles: list[int] = []
+        super().__init__(image, machine, refresh, label, "torque program")
 
     def __call__(self, tick: int, q, qd, setpoint: SetpointState) -> np.ndarray:
         q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
@@ -66,25 +59,4 @@ class TorqueProgramController:
                   "qdd_d": setpoint.qdd_d, "c": np.cos(q), "s": np.sin(q), "sgn": np.sign(qd),
                   "qdd": setpoint.qdd_d + KV * (setpoint.qd_d - qd) + KP * (setpoint.q_d - q)}
         words = [int(arith.words(np.array([values[kind][j]]))[0]) for kind, j in self.inputs]
-        start = self.session.cycles
-        self.session.feed(words)
-        written = self.session.run_until_input()
-        if not self.session.waiting or len(written) != self.joints:
-            raise ApaccError(f"torque program wrote {len(written)} words at tick {tick}; a "
-                             f"set point writes {self.joints} torques")
-        self.tick_cycles.append(self.session.cycles - start)
-        tau = np.empty(self.joints)
-        tau[self.outputs] = arith.values(np.asarray(written, dtype=np.uint32))
-        return tau
-
-    @property
-    def cycles_per_tick(self) -> int | None:
-        return max(self.tick_cycles) if self.tick_cycles else None
-
-    def timing(self) -> dict:
-        cycles = np.asarray(self.tick_cycles, dtype=np.int64)
-        worst = int(cycles.max()) if cycles.size else None
-        return {"cycles_per_tick": worst, "cycles_per_setpoint_tick": worst,
-                "cycles_per_plain_tick": worst,
-                "mean_cycles_per_tick": float(cycles.mean()) if cycles.size else None,
-                "us_per_tick": None if worst is None else worst * self.machine.cycle_us}
+        return self._exchange(tick, words, self.outputs, setpoint.new_segment)
