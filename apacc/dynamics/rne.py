@@ -45,9 +45,14 @@ def _levi_civita() -> np.ndarray:
 _LEVI_CIVITA = _levi_civita()
 
 
-def _apply(rotation: np.ndarray, vector: np.ndarray) -> np.ndarray:
-    """Batched matrix-vector product: (rows, 3, 3) times (rows, 3)."""
-    return np.matmul(rotation, vector[:, :, None])[:, :, 0]
+def skew(u: np.ndarray) -> np.ndarray:
+    """[u]x for (..., 3) vectors: (..., 3, 3), [u]x v = u x v."""
+    return (u @ _LEVI_CIVITA).reshape(u.shape[:-1] + (3, 3))
+
+
+def apply(matrix: np.ndarray, vector: np.ndarray) -> np.ndarray:
+    """matrix @ vector over (..., 3, 3) and (..., 3) arrays that broadcast."""
+    return np.matmul(matrix, vector[..., None])[..., 0]
 
 
 def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -56,15 +61,14 @@ def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     Written as a product with the skew matrix because np.cross costs several times more per
     call, and the servo simulation of issue 7 calls this with a handful of rows at a time.
     """
-    skew = (u @ _LEVI_CIVITA).reshape(u.shape[:-1] + (3, 3))
-    return np.matmul(skew, v[..., None])[..., 0]
+    return apply(skew(u), v)
 
 
 def _axis_rotations(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
     """Rot(axis, angle) for rows of angles (Rodrigues): shape (rows, 3, 3)."""
-    skew = (axis @ _LEVI_CIVITA).reshape(3, 3)
+    k = skew(axis)
     c, s = np.cos(angle)[:, None, None], np.sin(angle)[:, None, None]
-    return np.eye(3) + s * skew + (1.0 - c) * (skew @ skew)
+    return np.eye(3) + s * k + (1.0 - c) * (k @ k)
 
 
 def rne_rows(
@@ -95,8 +99,8 @@ def rne_rows(
     for i in range(n):
         et, o, axis, rbar = np.swapaxes(rotations[i], -1, -2), offsets[i], chain.axis[i], \
             chain.rbar[i]
-        vd = _apply(et, vd + _cross(wd, o) + _cross(w, _cross(w, o)))
-        w_in, wd = _apply(et, w), _apply(et, wd)
+        vd = apply(et, vd + _cross(wd, o) + _cross(w, _cross(w, o)))
+        w_in, wd = apply(et, w), apply(et, wd)
         rate = qd[:, i, None] * axis
         if chain.joints[i] == "R":
             w = w_in + rate
@@ -116,8 +120,8 @@ def rne_rows(
         w, wd, force, inertia = omegas[i], alphas[i], forces[i], chain.inertia[i]
         moment = wd @ inertia.T + _cross(w, w @ inertia.T) + _cross(chain.rbar[i], force)
         if i + 1 < n:
-            f_out = _apply(rotations[i + 1], f_next)
-            moment = moment + _cross(offsets[i + 1], f_out) + _apply(rotations[i + 1], n_next)
+            f_out = apply(rotations[i + 1], f_next)
+            moment = moment + _cross(offsets[i + 1], f_out) + apply(rotations[i + 1], n_next)
             f_next = force + f_out
         else:
             f_next = force

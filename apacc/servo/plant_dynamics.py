@@ -20,7 +20,8 @@ of mass c_i = o_i + R_i rbar_i, all in the base frame:
   qdd      = D(q)^{-1} (tau - b(q, qd))
 
 It agrees with `apacc.dynamics.forward_dynamics` to rounding (tests/servo/
-test_plant_dynamics.py) and shares no code with it.
+test_plant_dynamics.py) and shares with it only the skew-matrix helpers of
+apacc/dynamics/rne.py.
 """
 
 from __future__ import annotations
@@ -28,29 +29,8 @@ from __future__ import annotations
 import numpy as np
 
 from apacc.dynamics import Robot
+from apacc.dynamics.rne import apply, skew
 from apacc.dynamics.robot import base_acceleration
-
-
-def _levi_civita() -> np.ndarray:
-    """E (3, 9) with u @ E the skew matrix [u]x flattened by rows ([u]x v = u x v)."""
-    e = np.zeros((3, 9))
-    for i, j, k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
-        e[j, 3 * i + k] = 1.0
-        e[k, 3 * i + j] = -1.0
-    return e
-
-
-_LEVI_CIVITA = _levi_civita()
-
-
-def _skew(u: np.ndarray) -> np.ndarray:
-    """[u]x for (..., 3) vectors: (..., 3, 3)."""
-    return (u @ _LEVI_CIVITA).reshape(u.shape[:-1] + (3, 3))
-
-
-def _apply(matrix: np.ndarray, vector: np.ndarray) -> np.ndarray:
-    """matrix @ vector over (..., 3, 3) and (..., 3) arrays that broadcast."""
-    return np.matmul(matrix, vector[..., None])[..., 0]
 
 
 def _shifted(x: np.ndarray) -> np.ndarray:
@@ -113,9 +93,9 @@ class ArmDynamics:
         axes = np.empty(q.shape + (3,))
         axes[:, 0] = (0.0, 0.0, 1.0)
         axes[:, 1:] = rotation[:, :-1, :, 2]
-        steps = _apply(rotation, self._p)
+        steps = apply(rotation, self._p)
         origins = np.cumsum(steps, axis=1)
-        centres = origins + _apply(rotation, self._rbar)
+        centres = origins + apply(rotation, self._rbar)
         return rotation, axes, _shifted(origins), origins, centres, steps
 
     def accelerations(self, q, qd, tau) -> np.ndarray:
@@ -125,10 +105,10 @@ class ArmDynamics:
         q, qd, tau = (np.atleast_2d(x) for x in (q, qd, tau))
         rows, n = q.shape
         rotation, axes, previous, origins, centres, steps = self._kinematics(q)
-        axis_skew = _skew(axes)
+        axis_skew = skew(axes)
 
         # D(q) = S^T diag(weights) S, S the stacked Jv_i (rows 3i..3i+2) and V_i^T R_i^T Jw_i.
-        linear = _apply(axis_skew[:, None], centres[:, :, None] - previous[:, None])
+        linear = apply(axis_skew[:, None], centres[:, :, None] - previous[:, None])
         angular = np.matmul(self._principal @ np.swapaxes(rotation, -1, -2),
                             np.swapaxes(axes, 1, 2)[:, None])  # [row, i, xyz, j]
         stacked = np.concatenate(
@@ -139,16 +119,16 @@ class ArmDynamics:
         # b(q, qd): the base-frame recursion with qdd = 0 and gravity as a base acceleration.
         spin = qd[..., None] * axes
         w = np.cumsum(spin, axis=1)
-        w_skew = _skew(w)
-        wd = np.cumsum(_apply(_shifted(w_skew), spin), axis=1)
-        turn = _skew(wd) + w_skew @ w_skew  # x -> wd x x + w x (w x x)
-        vd = self._a0 + np.cumsum(_apply(turn, steps), axis=1)
-        force = self._m[:, None] * (vd + _apply(turn, centres - origins))
+        w_skew = skew(w)
+        wd = np.cumsum(apply(_shifted(w_skew), spin), axis=1)
+        turn = skew(wd) + w_skew @ w_skew  # x -> wd x x + w x (w x x)
+        vd = self._a0 + np.cumsum(apply(turn, steps), axis=1)
+        force = self._m[:, None] * (vd + apply(turn, centres - origins))
         inertia = rotation @ self._inertia @ np.swapaxes(rotation, -1, -2)
-        moment = (_apply(inertia, wd) + _apply(w_skew, _apply(inertia, w))
-                  + _apply(_skew(centres), force))
+        moment = (apply(inertia, wd) + apply(w_skew, apply(inertia, w))
+                  + apply(skew(centres), force))
         force_out = _outboard(force)
-        moment_out = _outboard(moment) - _apply(_skew(previous), force_out)
+        moment_out = _outboard(moment) - apply(skew(previous), force_out)
         bias = np.sum(axes * moment_out, axis=-1)
 
         qdd = np.linalg.solve(mass, (tau - bias)[..., None])[..., 0]
