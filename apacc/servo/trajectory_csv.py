@@ -61,13 +61,8 @@ def parse_trajectory(
     values = np.full((len(data), len(header)), np.nan)
     for r, row in enumerate(data):
         if len(row) != len(header):
-            first = row[min(len(row), len(header)) - 1]
-            diags.error(
-                f"{len(row)} fields, the header has {len(header)}",
-                first.line,
-                first.col,
-                width=len(first.text),
-            )
+            _error_at(diags, row[min(len(row), len(header)) - 1],
+                      f"{len(row)} fields, the header has {len(header)}")
             continue
         for c, cell in enumerate(row):
             values[r, c] = _number(cell, diags)
@@ -133,17 +128,11 @@ def _columns(header: list[_Field], joints: int, diags: Diagnostics) -> dict[str,
     columns: dict[str, int] = {}
     for index, cell in enumerate(header):
         if cell.text not in known:
-            diags.error(
-                f"unknown column {cell.text!r}",
-                cell.line,
-                cell.col,
-                width=max(1, len(cell.text)),
-                hint=f"columns are time, q[1]..q[{joints}] and optionally qd[1]..qd[{joints}]",
-            )
+            _error_at(diags, cell, f"unknown column {cell.text!r}",
+                      hint=f"columns are time, q[1]..q[{joints}] and optionally "
+                           f"qd[1]..qd[{joints}]")
         elif cell.text in columns:
-            diags.error(
-                f"column {cell.text!r} appears twice", cell.line, cell.col, width=len(cell.text)
-            )
+            _error_at(diags, cell, f"column {cell.text!r} appears twice")
         else:
             columns[cell.text] = index
     line = header[0].line
@@ -169,14 +158,10 @@ def _number(cell: _Field, diags: Diagnostics) -> float:
     try:
         value = float(cell.text)
     except ValueError:
-        diags.error(
-            f"not a number: {cell.text!r}", cell.line, cell.col, width=max(1, len(cell.text))
-        )
+        _error_at(diags, cell, f"not a number: {cell.text!r}")
         return math.nan
     if not math.isfinite(value):
-        diags.error(
-            f"not a finite number: {cell.text!r}", cell.line, cell.col, width=len(cell.text)
-        )
+        _error_at(diags, cell, f"not a finite number: {cell.text!r}")
     return value
 
 
@@ -184,32 +169,19 @@ def _check_times(time: np.ndarray, cells: list[_Field], tick: float, diags: Diag
     """The set-point period: the first spacing, which every spacing must repeat."""
     period = float(time[1] - time[0])
     if period <= 0:
-        diags.error(
-            f"time {cells[1].text} does not increase",
-            cells[1].line,
-            cells[1].col,
-            width=len(cells[1].text),
-        )
+        _error_at(diags, cells[1], f"time {cells[1].text} does not increase")
         return period
     try:
         ticks_per_period(period, tick)
     except ApaccError:
-        diags.error(
-            f"set-point period {period:.6g} s is not a whole number of {tick:g} s ticks",
-            cells[1].line,
-            cells[1].col,
-            width=len(cells[1].text),
-        )
+        _error_at(diags, cells[1], f"set-point period {period:.6g} s is not a whole number "
+                                   f"of {tick:g} s ticks")
     for k in range(2, len(time)):
         expected = time[0] + k * period
         if abs(time[k] - expected) > _SPACING_TOLERANCE:
-            diags.error(
-                f"time {cells[k].text} breaks the set-point spacing: expected {expected:.6g}",
-                cells[k].line,
-                cells[k].col,
-                width=len(cells[k].text),
-                hint=f"set points must be evenly spaced, {period:.6g} s apart",
-            )
+            _error_at(diags, cells[k], f"time {cells[k].text} breaks the set-point spacing: "
+                                       f"expected {expected:.6g}",
+                      hint=f"set points must be evenly spaced, {period:.6g} s apart")
     return period
 
 
@@ -218,10 +190,10 @@ def _check_range(
 ) -> None:
     for r, c in zip(*np.nonzero(np.abs(q) > Q_RANGE), strict=True):
         cell = data[r][q_columns[c]]
-        diags.error(
-            f"q[{c + 1}] = {cell.text} rad is outside the on-chip sin/cos range "
-            f"[-{Q_RANGE:.6g}, {Q_RANGE:.6g}]",
-            cell.line,
-            cell.col,
-            width=len(cell.text),
-        )
+        _error_at(diags, cell, f"q[{c + 1}] = {cell.text} rad is outside the on-chip sin/cos "
+                               f"range [-{Q_RANGE:.6g}, {Q_RANGE:.6g}]")
+
+
+def _error_at(diags: Diagnostics, cell: _Field, message: str, hint: str = "") -> None:
+    """An error under the text of `cell` (one caret for an empty cell)."""
+    diags.error(message, cell.line, cell.col, hint=hint, width=max(1, len(cell.text)))
