@@ -10,6 +10,7 @@ results file; run the same command with --resume to go on).
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import os
 import signal
 import sys
@@ -18,6 +19,7 @@ from pathlib import Path
 
 from apacc.cliargs import finite_number, whole_number
 from apacc.errors import ApaccError
+from apacc.fileio import read_text
 from apacc.sched.schedule import DEFAULT_SCHEDULER, SCHEDULERS
 
 
@@ -88,9 +90,9 @@ def run(args: argparse.Namespace) -> int:
         raise ApaccError("error: --resume needs -o RESULTS.csv, the file to resume from")
     cost = args.cost or DEFAULT_COST
     cost_function(cost)
-    if args.plot:
-        _check_matplotlib()
-    sources = tuple((name, _read(name)) for name in dict.fromkeys(args.sources))
+    if args.plot and importlib.util.find_spec("matplotlib") is None:
+        raise ApaccError("error: --plot needs matplotlib: pip install 'apacc[plot]'")
+    sources = tuple((name, read_text(name)) for name in dict.fromkeys(args.sources))
     bases = tuple(load_machine(f)[0] for f in args.machine) or Sweep.bases
     sweep = Sweep(sources, tuple(args.sweep), bases, args.scheduler, args.time_limit,
                   args.setpoints, args.samples)
@@ -152,22 +154,6 @@ def _cpus() -> int:
     return os.cpu_count() or 1
 
 
-def _read(name: str) -> str:
-    try:
-        return Path(name).read_text(encoding="utf-8")
-    except OSError as e:
-        raise ApaccError(f"{name}: error: {e.strerror or e}") from None
-    except UnicodeDecodeError:
-        raise ApaccError(f"{name}: error: not a UTF-8 text file") from None
-
-
 def _describe(row: dict, parameters) -> str:
     swept = " ".join(f"{p.name}={row[p.name]}" for p in parameters)
     return f"{Path(row['source']).name}" + (f" {swept}" if swept else "")
-
-
-def _check_matplotlib() -> None:
-    try:
-        import matplotlib  # noqa: F401
-    except ImportError:
-        raise ApaccError("error: --plot needs matplotlib: pip install 'apacc[plot]'") from None
