@@ -34,14 +34,11 @@ def register(sub) -> None:
 def run(args: argparse.Namespace) -> int:
     from apacc.compiler import compile_text
     from apacc.progress import progress
+    from apacc.robots import load_description
     from apacc.verify import verify_program
 
     samples = max(1, args.samples)
-    robot = None
-    if args.robot:
-        from apacc.robots import load_description
-
-        robot = load_description(args.robot)
+    robot = load_description(args.robot) if args.robot else None
     with progress(2, "verify: compiling", "stage", quiet=args.quiet) as bar:
         compiled = compile_text(read_text(args.source), args.source, options_from(args),
                                 log=sys.stderr)
