@@ -52,8 +52,6 @@ def options_from(args: argparse.Namespace):
     from apacc.machine import APAC
     from apacc.machine_file import load_machine
 
-    if args.registers is not None and args.registers < 1:
-        raise ApaccError(f"error: --registers must be positive, got {args.registers}")
     pipeline = DEFAULT_PIPELINE if args.pipeline is None else args.pipeline
     return Options(scheduler=args.scheduler, registers=args.registers,
                    time_limit=args.time_limit, fold=not args.no_fold,

@@ -37,14 +37,13 @@ def run(args: argparse.Namespace) -> int:
     from apacc.robots import load_description
     from apacc.verify import verify_program
 
-    samples = max(1, args.samples)
     robot = load_description(args.robot) if args.robot else None
     with progress(2, "verify: compiling", "stage", quiet=args.quiet) as bar:
         compiled = compile_text(read_text(args.source), args.source, options_from(args),
                                 log=sys.stderr)
         bar.update(1)
-        bar.set_description_str(f"verify: {samples} samples")
-        result = verify_program(compiled, samples=samples, seed=args.seed, robot=robot)
+        bar.set_description_str(f"verify: {args.samples} samples")
+        result = verify_program(compiled, samples=args.samples, seed=args.seed, robot=robot)
         bar.update(1)
     print(result.format())
     return 0 if result.ok else 1
