@@ -47,8 +47,9 @@ def test_default_simulation_and_plots(program):
 @pytest.mark.slow
 def test_source_text_and_errors_are_typed(example):
     text = example.read_text()
-    assert apacc.compile(text).stats == apacc.compile(example).stats | {
-        k: v for k, v in apacc.compile(text).stats.items() if k == "source"}
+    from_text = apacc.compile(text).stats
+    assert from_text == apacc.compile(example).stats | {
+        k: v for k, v in from_text.items() if k == "source"}
     with pytest.raises(SourceError) as e:
         apacc.compile("input x\noutput y\ny = x * x * nope\n")
     assert "<string>:3:" in e.value.message
