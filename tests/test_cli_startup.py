@@ -88,3 +88,13 @@ def test_package_attributes_load_the_notebook_api_on_first_use():
     assert "simulate" in dir(apacc)
     with pytest.raises(AttributeError):
         apacc.no_such_name  # noqa: B018
+
+
+def test_a_compile_whose_signs_need_no_negation_imports_no_solver():
+    """The signs pass asks CP-SAT only while the local choice still needs a negation
+    (a chain of multiply-adds needs none), so such a compile never imports OR-Tools."""
+    modules = _modules_after(
+        "from apacc.compiler import compile_text\n"
+        "compile_text('input x, y\\noutput w\\na = x * y + x\\nw = a * y + x\\n')")
+    assert not _loaded(modules, "ortools")
+    assert not _loaded(modules, "pandas")

@@ -50,12 +50,13 @@ def score(g: nx.DiGraph) -> tuple[int, int, int]:
 
 def choose_signs(g: nx.DiGraph, exact_time: float = 0.0) -> nx.DiGraph:
     """g with the sign of every value chosen anew (`Polarity` below): backward
-    from the outputs, then local descent, then, with `exact_time` > 0, CP-SAT."""
+    from the outputs, then local descent, then, with `exact_time` > 0 and a negation still
+    needed, CP-SAT (not even imported when the descent needs none)."""
     p = Polarity(g)
     p.backward()
     p.backward(first=False)
     p.improve()
-    if exact_time > 0:
+    if exact_time > 0 and p.cost() > 0:  # no choice needs fewer than none
         p.solve_exact(exact_time)
     return p.materialise()
 
