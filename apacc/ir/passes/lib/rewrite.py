@@ -107,13 +107,13 @@ class Rewriter:
         """An existing node computing `kind` of `args` (commutation allowed), or None."""
         commutative = kind in ir.COMMUTATIVE
         want = sorted(args) if commutative else list(args)
-        # Such a node reads every arg: look among the readers of the least-read one
-        # (a value read by thousands of nodes would make this quadratic); the match with
-        # the lowest id wins.
+        # Such a node reads every arg: look among the nodes that read them all (a value
+        # read by thousands of nodes would make a scan of its readers quadratic); the
+        # match with the lowest id wins.
         nodes, succ = self.g.__dict__["_node"], self.g.__dict__["_succ"]
-        readers = succ[args[0]]
-        if len(args) > 1 and len(succ[args[1]]) < len(readers):
-            readers = succ[args[1]]
+        readers = succ[args[0]].keys()
+        if len(args) > 1 and args[1] != args[0]:
+            readers = readers & succ[args[1]].keys()
         found = None
         for u in readers:
             d = nodes[u]

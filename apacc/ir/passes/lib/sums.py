@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections import Counter
 from functools import partial
+from itertools import combinations
 
 import networkx as nx
 
@@ -33,7 +34,7 @@ def shared_pairs(g: nx.DiGraph, roots: list[int], limit: int,
         if expanded is not None:
             expanded[n] = terms
         for _, factors in terms:
-            pairs.update((a, b) for i, a in enumerate(factors) for b in factors[i + 1:])
+            pairs.update(combinations(factors, 2))
         count.update(pairs)
     return {p: k for p, k in count.items() if k >= 2}
 
