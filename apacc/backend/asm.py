@@ -33,6 +33,11 @@ from apacc.diagnostics import Diagnostics
 from apacc.errors import EncodingError
 from apacc.machine import APAC, Machine
 
+MAX_LINE = 10_000
+"""Characters a line may hold (docs/isa.md, "Limits"): an instruction needs under a hundred,
+and a longer line is refused before it is split into tokens, so a file of one huge line
+costs no more than its reading."""
+
 _TOKEN = re.compile(r"\s*(?:(?P<word>[A-Za-z0-9_.]+)|(?P<punct>[=+*!|,:\-])|(?P<bad>\S))")
 _LABEL = re.compile(r"\s*([A-Za-z_][A-Za-z0-9_.]*)\s*:")
 _DIRECTIVE = re.compile(r"\s*(\.[A-Za-z]+)")
@@ -117,6 +122,10 @@ def assemble(text: str, filename: str = "<asm>", machine: Machine = APAC) -> Ima
         if diag.full:
             diag.stop(number)
             break
+        if len(raw) > MAX_LINE:
+            diag.error(f"line of more than {MAX_LINE} characters (docs/isa.md, 'Limits')",
+                       number, 1)
+            continue
         source = _strip_comment(raw)
         rest, names = _take_labels(source, number, len(lines), labels, diag)
         directive = _DIRECTIVE.match(source, rest)

@@ -186,12 +186,15 @@ def _controller(image, program: str, joints: int, trajectory, refresh: bool):
 
     if not image.metadata.get("blocks"):
         return TorqueProgramController(image, joints, refresh=refresh)
-    layout = ServoLayout.from_image(image)
+    try:
+        layout = ServoLayout.from_image(image)
+    except ApaccError as e:
+        raise ApaccError(f"{program}: error: {e.message}") from None
     if layout.joints != joints:
-        raise ApaccError(f"{program}: the program servos {layout.joints} joints; the arm has "
-                         f"{joints}")
+        raise ApaccError(f"{program}: error: the program servos {layout.joints} joints; "
+                         f"the arm has {joints}")
     if layout.ticks != trajectory.ticks_per_segment:
-        raise ApaccError(f"{program}: the program runs {layout.ticks} ticks per set point; "
+        raise ApaccError(f"{program}: error: the program runs {layout.ticks} ticks per set point; "
                          f"the trajectory's set points are {trajectory.ticks_per_segment} "
                          f"ticks apart")
     return ApacController(image, layout, refresh=refresh)

@@ -107,11 +107,24 @@ def test_a_sum_of_251_terms_compiles(tmp_path, capsys):
 
 
 def test_a_line_of_bars_gives_twenty_errors_and_a_count(tmp_path):
-    (tmp_path / "bars.s").write_text("|" * 200_000 + "\n")
+    (tmp_path / "bars.s").write_text("|" * 9_000 + "\n")
     p = cli_bounded("asm", "bars.s", cwd=tmp_path)
     assert p.returncode == 1
     assert p.stderr.count("error: empty part") == 20
-    assert p.stderr.rstrip().endswith("... and 199981 more errors")
+    assert p.stderr.rstrip().endswith("... and 8981 more errors")
+
+
+def test_a_huge_assembly_line_is_refused_before_it_is_split(tmp_path):
+    """A 16 MiB line of bars took 24 s and hit the 1 GiB limit while being split into
+    tokens; a line over MAX_LINE characters is now one located error."""
+    from apacc.backend.asm import MAX_LINE
+
+    (tmp_path / "bars.s").write_text("halt\n" + "|" * (16 << 20) + "\n")
+    p = cli_bounded("asm", "bars.s", cwd=tmp_path, timeout=20)
+    assert p.returncode == 1
+    assert p.stderr.splitlines()[0] == (f"bars.s:2:1: error: line of more than {MAX_LINE} "
+                                        "characters (docs/isa.md, 'Limits')")
+    assert len(p.stderr) < 1000  # one error, its excerpt cut short
 
 
 def test_many_bad_lines_stop_after_twenty(tmp_path, capsys):
@@ -372,3 +385,21 @@ def test_container_names_with_a_newline_are_refused(tmp_path, capsys):
     binary.write_bytes(body + zlib.crc32(body).to_bytes(4, "little"))
     code, err = run(capsys, "disasm", str(binary))
     assert code == 1 and "holds a blank or control character" in err
+
+
+def test_a_bin_whose_tick_block_repeats_10_12_times_is_a_located_error(tmp_path, capsys):
+    """It allocated 5.6 GB once; then it was refused, but without the file's name."""
+    from dataclasses import replace
+
+    from apacc.backend.asm import assemble
+    from apacc.backend.container import pack
+
+    blocks = [{"inputs": [], "outputs": [], "repeat": 1},
+              {"inputs": ["q[1]"], "outputs": ["tau[1]"], "repeat": 10**12}]
+    image = replace(assemble("halt\n", "h.s"), metadata={"blocks": blocks})
+    binary = tmp_path / "r.bin"
+    binary.write_bytes(pack(image))
+    code, err = run(capsys, "loop", str(binary), "--ticks", "2")
+    assert code == 1
+    assert err == (f"{binary}: error: the image's metadata 'blocks' repeats the tick block "
+                   "1000000000000 times; the loop counter allows 0..65536\n")
