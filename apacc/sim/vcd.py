@@ -33,7 +33,10 @@ class VcdWriter:
             self.signals += [(f"{unit.lower()}_{name}", 1) for name in stage_names(m, unit)]
         self.codes = {name: _code(i) for i, (name, _) in enumerate(self.signals)}
         self.width = dict(self.signals)
-        self.last: dict[str, int] = {}
+        # per signal, in `signals` order: how a changed value is written
+        self._formats = [(f"{{}}{self.codes[n]}" if w == 1 else f"b{{:b}} {self.codes[n]}")
+                         for n, w in self.signals]
+        self.last: list[int | None] = [None] * len(self.signals)
         if hasattr(target, "write"):
             self.out, self._owned = target, None
         else:
@@ -56,22 +59,17 @@ class VcdWriter:
     def __call__(self, record) -> None:
         st = record.state
         pos, neg, zero = arith.flags(st.flags_word)
-        values = {"pc": record.pc, "lc": st.lc, "ib_depth": len(st.ib),
-                  "ob_depth": len(st.ob), "flag_pos": pos, "flag_neg": neg,
-                  "flag_zero": zero, "active": record.kind in ("type1", "type2"),
-                  "stall": record.kind == "stall", "refresh": record.kind == "refresh"}
+        kind = record.kind
+        values = [record.pc, st.lc, len(st.ib), len(st.ob), pos, neg, zero,
+                  kind in ("type1", "type2"), kind == "stall", kind == "refresh"]
         for unit in ("AU", "MU"):
-            names = stage_names(self.machine, unit)
-            for name, op in zip(names, occupancy(record, unit), strict=True):
-                values[f"{unit.lower()}_{name}"] = op is not None
-        changes = []
-        for name, value in values.items():
+            values += [op is not None for op in occupancy(record, unit)]
+        last, changes = self.last, []
+        for i, value in enumerate(values):
             value = int(value)
-            if self.last.get(name) != value:
-                self.last[name] = value
-                code = self.codes[name]
-                changes.append(f"{value}{code}" if self.width[name] == 1
-                               else f"b{value:b} {code}")
+            if last[i] != value:
+                last[i] = value
+                changes.append(self._formats[i].format(value))
         if changes:
             self.out.write(f"#{record.cycle * self.scale}\n" + "\n".join(changes) + "\n")
         self.end_cycle = record.cycle + 1
