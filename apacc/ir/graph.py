@@ -73,13 +73,30 @@ def add_node(
         raise ValueError(f"{op} takes {ARITY[op]} operands, got {len(args)}")
     if (op == "const") != (value is not None):
         raise ValueError("a const node, and only a const node, has a value")
+    succ, pred = g.__dict__["_succ"], g.__dict__["_pred"]
+    missing = [a for a in args if a not in succ]
+    if missing:
+        raise ValueError(f"operand {missing[0]} is not a node of the graph")
     n = g.graph["next_id"]
     g.graph["next_id"] = n + 1
-    g.add_node(n, op=op, args=args, name=name, value=None if value is None else float(value),
-               span=span, opaque=opaque)
+    # what g.add_node and g.add_edge do, without their per-call checks (the passes create
+    # nodes by the ten thousand): the same dicts in the same insertion order
+    succ[n], pred[n] = {}, {}
+    g.__dict__["_node"][n] = {"op": op, "args": args, "name": name,
+                              "value": None if value is None else float(value),
+                              "span": span, "opaque": opaque}
     for a in args:
-        g.add_edge(a, n)
+        edge = succ[a].get(n) or {}
+        succ[a][n] = pred[n][a] = edge
+    _changed(g)
     return n
+
+
+def _changed(g: nx.DiGraph) -> None:
+    """Drop networkx's cached views of g, as its own mutators do."""
+    cache = g.__dict__.get("__networkx_cache__")
+    if cache:
+        cache.clear()
 
 
 # The accessors below read networkx's node and successor dicts (`_node`, `_succ`, the
@@ -106,11 +123,17 @@ def set_args(g: nx.DiGraph, n: int, new_args: Iterable[int]) -> None:
     new_args = tuple(new_args)
     if len(new_args) != ARITY[op(g, n)]:
         raise ValueError(f"{op(g, n)} takes {ARITY[op(g, n)]} operands")
+    succ, pred = g.__dict__["_succ"], g.__dict__["_pred"]
+    missing = [a for a in new_args if a not in succ]
+    if missing:
+        raise ValueError(f"operand {missing[0]} is not a node of the graph")
     for a in set(args(g, n)) - set(new_args):
-        g.remove_edge(a, n)
+        del succ[a][n], pred[n][a]
     for a in new_args:
-        g.add_edge(a, n)
-    g.nodes[n]["args"] = new_args
+        if n not in succ[a]:
+            succ[a][n] = pred[n][a] = {}
+    g.__dict__["_node"][n]["args"] = new_args
+    _changed(g)
 
 
 def replace_uses(g: nx.DiGraph, old: int, new: int) -> None:
