@@ -37,6 +37,7 @@ import numpy as np
 
 from apacc import arith
 from apacc.backend.blockmap import BlockMap
+from apacc.backend.image import with_streamed
 from apacc.dynamics import puma560, rne
 from apacc.ir import graph as ir
 from apacc.ir import onchip
@@ -160,8 +161,9 @@ def verify_program(compiled, samples: int = 1000, seed: int = 0,
     bmap = BlockMap.from_image(compiled.image)
     rows = bmap.input_rows({n: _flat(a) for n, a in sp.items()},
                            {n: _flat(a) for n, a in tk.items()})
-    words = arith.words(rows).reshape(runs, samples, -1).transpose(1, 0, 2)
-    sim = simulate_batch(image := compiled.image, words.reshape(samples, -1),
+    image = compiled.image
+    words = with_streamed(image, arith.words(rows)).reshape(runs, samples, -1)
+    sim = simulate_batch(image, words.transpose(1, 0, 2).reshape(samples, -1),
                          machine=compiled.options.machine)
     sim = sim.reshape(samples, runs, -1).transpose(1, 0, 2).reshape(runs * samples, -1)
     got = _named(*bmap.split_outputs(sim), runs, samples)

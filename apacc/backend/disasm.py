@@ -15,6 +15,7 @@ from collections.abc import Callable, Mapping
 
 import numpy as np
 
+from apacc.arith import values
 from apacc.arith import words as float_words
 from apacc.backend.encoding import (
     COND_NAMES,
@@ -26,7 +27,7 @@ from apacc.backend.encoding import (
     Type2,
     decode,
 )
-from apacc.backend.image import Image
+from apacc.backend.image import Image, streamed_constants
 from apacc.errors import EncodingError
 
 _INDENT = "    "
@@ -114,6 +115,10 @@ def program_text(image: Image, title: str, io_labels: tuple[str, str],
     for label, names in zip(io_labels, (image.inputs, image.outputs), strict=True):
         if names:
             out.append(f"; {label}: " + ", ".join(names))
+    streamed = streamed_constants(image)
+    if streamed:  # docs/container.md, "streamed"
+        out.append("; streamed constants (IB word position: value): " + ", ".join(
+            f"{p}: {float(values(w)):.9g}" for p, w in streamed))
     out.extend(_init_lines(image.init))
     for address, (ins, word) in enumerate(zip(program, image.pm, strict=True)):
         if address in label_of:

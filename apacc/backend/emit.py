@@ -108,6 +108,11 @@ def emit_program(program: ProgramSchedule, machine: Machine = APAC,
         pm.append(encode(Type2(seq=Seq.JUMP, target=layout.setpoint)))
         notes.append("next set point")
     metadata = dict(metadata or {})
+    if program.streamed:  # docs/container.md, "streamed"
+        word = dict(program.streamed)
+        metadata["streamed"] = [{"position": i, "name": name, "word": word[name]}
+                                for i, name in enumerate(io_in) if name in word]
+        io_in = [name for name in io_in if name not in word]
     if program.runtime:
         metadata["blocks"] = blocks
         metadata["states"] = [{"name": p.name, "register": p.register,

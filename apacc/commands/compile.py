@@ -181,6 +181,10 @@ def format_stats(compiled) -> str:
         f"registers     {s['registers_used']} of {s['register_budget']}",
         f"program       {s['pm_words']} of {m.pm_words} PM words",
     ]
+    if s.get("constants_streamed"):
+        lines.append(f"constants     {s['constants_pinned']} in registers, "
+                     f"{s['constants_streamed']} streamed through IB with every set point "
+                     "(the host sends them; docs/scheduling.md, \"Streamed constants\")")
     image = compiled.image
     dropped = [n for n in image.metadata.get("declared_inputs", ()) if n not in image.inputs]
     if dropped:

@@ -28,6 +28,7 @@ set-point block without state, so this is the only way from IR to a schedule.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import TextIO
 
@@ -122,6 +123,7 @@ class ProgramSchedule:
     pool: Pool
     blocks: tuple[BlockSchedule, ...]
     budget: int
+    streamed: tuple[tuple[str, int], ...] = ()  # (IB name, word) of each streamed constant
 
     @property
     def temporaries(self) -> int:
@@ -156,6 +158,26 @@ def schedule(program: BlockProgram, machine: Machine = APAC, scheduler: str = "l
         raise ApaccError(f"unknown scheduler {scheduler!r} (known: {', '.join(SCHEDULERS)})")
     budget = machine.registers if registers is None else registers
     graphs = [scheduling_graph(b, program.states) for b in program.blocks]
+    try:
+        result = _schedule_graphs(program, graphs, machine, scheduler, budget, time_limit, log)
+    except ScheduleError as e:
+        result, failure = None, e
+    if _crowded(program, graphs, result, budget):
+        result = _streaming(program, graphs[0][0], result, machine, scheduler, budget,
+                            time_limit, log)
+    if result is None:
+        raise failure
+    if result.words > machine.pm_words:
+        raise ScheduleError(pm_overflow(result, machine))
+    check_schedule(result, machine)
+    return result
+
+
+def _schedule_graphs(program: BlockProgram, graphs: list[tuple[nx.DiGraph, dict[str, int]]],
+                     machine: Machine, scheduler: str, budget: int, time_limit: float,
+                     log: TextIO | None, streamed: tuple[tuple[str, int], ...] = ()
+                     ) -> ProgramSchedule:
+    """Every block scheduled with the pool of `graphs` (PM not checked yet)."""
     pool = make_pool(graphs, program)
     if pool.size > budget:
         raise ScheduleError(f"register budget {budget} cannot be met: the program pins "
@@ -164,11 +186,94 @@ def schedule(program: BlockProgram, machine: Machine = APAC, scheduler: str = "l
     blocks = tuple(_schedule_block(b, g, updates, pool, machine, scheduler, budget,
                                    time_limit * size / sum(sizes), log)
                    for b, (g, updates), size in zip(program.blocks, graphs, sizes, strict=True))
-    result = ProgramSchedule(program.states, pool, blocks, budget)
-    if result.words > machine.pm_words:
-        raise ScheduleError(pm_overflow(result, machine))
-    check_schedule(result, machine)
-    return result
+    return ProgramSchedule(program.states, pool, blocks, budget, streamed)
+
+
+STREAM_STEPS = (8, 16, 32, 64)
+"""How many constants a crowded program streams through IB, tried in turn (docs/scheduling.md,
+"Streamed constants")."""
+
+CROWDED = 8
+"""A schedule is crowded when it leaves fewer than budget / CROWDED registers unused."""
+
+
+def _crowded(program: BlockProgram, graphs: list[tuple[nx.DiGraph, dict[str, int]]],
+             result: ProgramSchedule | None, budget: int) -> bool:
+    """Should constants be streamed: a plain program (one block, no state) with constants
+    whose schedule failed, or is above its lower bound with registers nearly all taken?"""
+    if len(program.blocks) > 1 or program.states or not ir.constants(graphs[0][0]):
+        return False
+    if result is None:
+        return True
+    s = result.blocks[0].schedule
+    return s.length > s.bounds.value and result.registers_used > budget - budget // CROWDED
+
+
+def _streaming(program: BlockProgram, g: nx.DiGraph, pinned: ProgramSchedule | None,
+               machine: Machine, scheduler: str, budget: int, time_limit: float,
+               log: TextIO | None) -> ProgramSchedule | None:
+    """The best of `pinned` and the schedules that stream the first k constants of
+    `stream_order` for each k of STREAM_STEPS in turn: the fewest PM words over the PM's
+    size, then the shortest, then the fewest registers (ties: the fewer constants
+    streamed).  The steps stop at a schedule on its lower bound, and after a step that
+    does no better than the streaming step before it."""
+    def key(r: ProgramSchedule) -> tuple:
+        return (max(r.words - machine.pm_words, 0), r.blocks[0].schedule.length,
+                r.registers_used, len(r.streamed))
+
+    best = pinned
+    order = stream_order(g, None if pinned is None else pinned.blocks[0].schedule.cycle)
+    for k in sorted({min(k, len(order)) for k in STREAM_STEPS}):
+        h, streamed = stream_constants(g, order[:k])
+        try:
+            run = _schedule_graphs(program, [(h, {})], machine, scheduler, budget,
+                                   time_limit, log, streamed)
+        except ScheduleError:
+            continue
+        if best is not None and key(run) >= key(best) and best.streamed:
+            break  # streaming more costs more IB words and gained nothing the last time
+        if best is None or key(run) < key(best):
+            best = run
+        s = best.blocks[0].schedule
+        if s.length <= s.bounds.value and best.words <= machine.pm_words:
+            break
+    return best
+
+
+def stream_order(g: nx.DiGraph, cycle: Mapping[int, int] | None) -> list[int]:
+    """The const nodes of a scheduling graph, the best to stream first: those whose readers
+    lie closest together (in `cycle`, a schedule of g, or else in the reference order), so
+    that a register read from IB just before the first of them is soon free again; ties:
+    fewer readers, then the lower id."""
+    if cycle is None:
+        from apacc.sched.list_sched import reference_order
+
+        cycle = {n: i for i, n in enumerate(reference_order(g))}
+
+    def span(c: int) -> tuple[int, int, int]:
+        at = [cycle[r] for r in ir.users(g, c)]
+        return (max(at) - min(at) if at else 0, len(at), c)
+
+    return sorted(ir.constants(g), key=span)
+
+
+def stream_constants(g: nx.DiGraph, nodes: list[int]
+                     ) -> tuple[nx.DiGraph, tuple[tuple[str, int], ...]]:
+    """A copy of g in which each const node of `nodes` is an input named "const:VALUE"
+    (its float32 value, or its source name) that the host sends with every set point, and
+    the (name, word) of each."""
+    h = g.copy()
+    streamed: list[tuple[str, int]] = []
+    for c in nodes:
+        d = h.nodes[c]
+        word = _word(d["value"])
+        name = f"const:{d['name'] or f'{float(arith.values(word)):.9g}'}"
+        if any(name == taken for taken, _ in streamed):
+            name += f"#{c}"
+        d.update(op="input", name=name, value=None, opaque=False)
+        streamed.append((name, word))
+    ir.check(h)
+    return h, tuple(streamed)
 
 
 def pm_overflow(result: ProgramSchedule, machine: Machine) -> str:

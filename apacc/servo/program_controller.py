@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from apacc import arith
-from apacc.backend.image import Image
+from apacc.backend.image import Image, with_streamed
 from apacc.errors import ApaccError
 from apacc.machine import APAC, Machine
 from apacc.servo.apac_controller import ELEMENT, ChipController
@@ -51,6 +51,7 @@ class TorqueProgramController(ChipController):
             raise ApaccError(f"torque program: it must write tau[1..{joints}], each once")
         self.outputs = outputs
         self.joints = joints
+        self.image = image
         super().__init__(image, machine, refresh, label, "torque program")
 
     def __call__(self, tick: int, q, qd, setpoint: SetpointState) -> np.ndarray:
@@ -59,4 +60,5 @@ class TorqueProgramController(ChipController):
                   "qdd_d": setpoint.qdd_d, "c": np.cos(q), "s": np.sin(q), "sgn": np.sign(qd),
                   "qdd": setpoint.qdd_d + KV * (setpoint.qd_d - qd) + KP * (setpoint.q_d - q)}
         words = [int(arith.words(np.array([values[kind][j]]))[0]) for kind, j in self.inputs]
-        return self._exchange(tick, words, self.outputs, setpoint.new_segment)
+        sent = with_streamed(self.image, [words]).ravel().tolist()  # the streamed constants
+        return self._exchange(tick, sent, self.outputs, setpoint.new_segment)

@@ -25,7 +25,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from apacc import arith
-from apacc.backend.image import Image
+from apacc.backend.image import Image, with_streamed
 from apacc.diagnostics import Diagnostics
 from apacc.errors import ApaccError
 from apacc.fileio import read_lines
@@ -44,7 +44,8 @@ def default_inputs(image: Image, setpoints: int = DEFAULT_SETPOINTS, seed: int =
 
 
 def input_words(image: Image, inputs) -> list[int]:
-    """The set-point words of an inputs array (rows of I/O-map order), rounded to float32."""
+    """The set-point words of an inputs array (rows of I/O-map order), rounded to float32,
+    with the streamed constants in their places (`apacc.backend.image.with_streamed`)."""
     a = np.asarray(inputs, dtype=np.float64)
     if a.ndim == 1 and len(image.inputs) == 1:
         a = a[:, None]
@@ -62,6 +63,8 @@ def input_words(image: Image, inputs) -> list[int]:
         i = int(np.argmax(wide))
         raise ApaccError(f"input {image.inputs[i % a.shape[1]]!r} of set point "
                          f"{i // a.shape[1]} does not fit in float32")
+    if a.size:
+        words = with_streamed(image, words.reshape(a.shape)).ravel()
     return [int(w) for w in words]
 
 

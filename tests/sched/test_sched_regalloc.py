@@ -6,7 +6,7 @@ from collections import Counter
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from schedkit import allocate, check, graphs, schedule
+from schedkit import allocate, check, graphs, scheduled
 
 from apacc.arith import words
 from apacc.errors import ScheduleError
@@ -76,9 +76,27 @@ def test_a_budget_below_the_pressure_names_cycle_and_count(g, data):
     allocate(g, s, registers=need)
 
 
-def test_too_many_constants():
+def test_too_many_constants_for_the_budget_are_streamed():
+    """Five constants do not fit four registers: some are read from IB with every set
+    point instead (docs/scheduling.md, "Streamed constants"); the pool keeps the rest."""
     g = ir.new_graph()
     for v in range(5):
         ir.add_node(g, "output", (ir.add_node(g, "const", value=float(v)),), name=f"y{v}")
-    with pytest.raises(ScheduleError, match="the program pins 5 registers"):
-        schedule(g, registers=4)
+    result = scheduled(g, registers=4)
+    assert result.streamed and result.registers_used <= 4
+    assert result.pool.size + len(result.streamed) == 5
+
+
+def test_too_many_pinned_registers_for_a_program_with_state():
+    """A program with state streams nothing: its pool must fit the budget."""
+    from schedkit import plain
+
+    from apacc.ir.blocks import BlockProgram, StateVar
+    from apacc.sched.program import schedule as schedule_program
+
+    g = ir.new_graph()
+    for v in range(5):
+        ir.add_node(g, "output", (ir.add_node(g, "const", value=float(v)),), name=f"y{v}")
+    program = BlockProgram((StateVar("x", 0.0),), plain(g).blocks)
+    with pytest.raises(ScheduleError, match="the program pins 6 registers"):
+        schedule_program(program, APAC, registers=4)
