@@ -16,7 +16,7 @@ on-chip sin/cos (`--sincos host|chip`).
 
 For each program the table gives the multiplies and adds, the lower bound, the list and
 the CP-SAT schedule lengths (and the bound CP-SAT proved), registers used, the constants
-pinned in registers and streamed through IB (docs/scheduling.md, "Constants"), PM words,
+pinned in registers and streamed through IB (docs/scheduling.md, "Streamed constants"), PM words,
 the compile time of the list schedule, and whether `apacc verify` (bit-exact against the
 IR in APAC arithmetic, and against `apacc.dynamics` for the description) passes.  A
 program that does not compile shows its one-line error.  Exit status 1 when any program
