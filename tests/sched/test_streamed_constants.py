@@ -127,3 +127,21 @@ def test_the_cli_simulates_a_csv_without_the_streamed_constants(tmp_path, capsys
     out = tmp_path / "out.csv"
     assert main(["sim", str(binary), "--inputs", str(csv), "--outputs", str(out)]) == 0
     assert out.read_text() == "y,u\n124.0,229.5\n"
+
+
+def test_a_streamed_torque_program_drives_the_loop_like_the_pinned_one():
+    """`apacc loop` with a torque program: the controller inserts the streamed words."""
+    from apacc.servo.controllers import SetpointState
+    from apacc.servo.program_controller import TorqueProgramController
+
+    source = ("input q[1..1], qd[1..1]\noutput tau[1..1]\n"
+              "tau[1] = 1.5*q[1] + 2.5*qd[1] + 3.5*q[1]*qd[1] + 4.5*q[1]*q[1] + 5.5*qd[1]*qd[1]"
+              " + 6.5\n")
+    pinned = compile_text(source, "t.apl")
+    streamed = compile_text(source, "t.apl", Options(registers=5))
+    assert pinned.stats["constants_streamed"] == 0 < streamed.stats["constants_streamed"]
+    z = np.zeros(1)
+    state = SetpointState(0, 0, 0, np.zeros(0, dtype=np.uint32), z, z, z)
+    q, qd = np.array([0.25]), np.array([-0.5])
+    torques = [TorqueProgramController(c.image, 1)(0, q, qd, state) for c in (pinned, streamed)]
+    assert torques[0].tolist() == torques[1].tolist() != [0.0]
