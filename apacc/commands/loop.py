@@ -102,7 +102,7 @@ def _vector(text: str) -> tuple[float, float, float]:
 
 def run(args) -> int:
     from apacc.progress import progress
-    from apacc.servo import JointPD, default_trajectory, read_trajectory, run_closed_loop
+    from apacc.servo import JointPD, default_trajectory, read_trajectory, run_closed_loops
     from apacc.servo.closed_loop import loop_report
     from apacc.servo.conditions import Conditions, plant_model
     from apacc.servo.trajectory import HOME
@@ -148,11 +148,10 @@ def run(args) -> int:
                         friction=args.plant_friction, armature=False)
     loop = {"torque_limit": limit, "compute_delay": delay, "delay_ticks": args.delay_ticks}
     home = trajectory.q[0] if args.robot else HOME  # the PUMA's PD is tuned at HOME
-    with progress(2 * trajectory.ticks, "APAC, then joint PD", "tick", quiet=args.quiet) as bar:
-        apac = run_closed_loop(trajectory, controller, plant, encoder=conditions.encoder(1),
-                               **loop, on_tick=bar.update)
-        pd = run_closed_loop(trajectory, JointPD(model, home=home), plant,
-                             encoder=conditions.encoder(1), **loop, on_tick=bar.update)
+    with progress(trajectory.ticks, "APAC and joint PD", "tick", quiet=args.quiet) as bar:
+        apac, pd = run_closed_loops(trajectory, (controller, JointPD(model, home=home)), plant,
+                                    encoders=(conditions.encoder(1), conditions.encoder(1)),
+                                    **loop, on_tick=bar.update)
     timing = controller.timing()
     report = {**loop_report((apac, pd)), **timing, "program": program,
               "pm_words": len(image.pm), "refresh": not args.no_refresh,

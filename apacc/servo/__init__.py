@@ -15,7 +15,13 @@ Modules, one job each:
 - plot           -- desired vs actual and the errors (optional matplotlib)
 """
 
-from apacc.servo.closed_loop import LoopResult, format_loop_table, loop_report, run_closed_loop
+from apacc.servo.closed_loop import (
+    LoopResult,
+    format_loop_table,
+    loop_report,
+    run_closed_loop,
+    run_closed_loops,
+)
 from apacc.servo.controllers import ComputedTorque, JointPD, SetpointState
 from apacc.servo.plant import Plant
 from apacc.servo.sincos import sincos_apac, sincos_float64
@@ -35,6 +41,7 @@ __all__ = [
     "loop_report",
     "read_trajectory",
     "run_closed_loop",
+    "run_closed_loops",
     "sincos_apac",
     "sincos_float64",
 ]

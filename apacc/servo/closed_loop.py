@@ -9,6 +9,8 @@ previous torque holds meanwhile); with `delay_ticks` = 1 the torque computed fro
 sample is applied over tick j+1 (a controller one whole tick late; tick 0 applies its own).
 An `encoder` (apacc/servo/conditions.py) quantises and perturbs what the controller
 measures.  The arm starts exactly on the trajectory (q_0, qd_0) unless told otherwise.
+`run_closed_loops` runs several controllers in lockstep, each on its own copy of the arm,
+with one batched plant: a tick's dynamics evaluations then serve every run (issue 15).
 
 `LoopResult` keeps the desired and measured motion and the torques per tick, and reports the
 tracking error e = q_d - q per joint (maximum of |e| and RMS over the run).  `loop_report`
@@ -20,7 +22,7 @@ controller, e.g. `max_error_computed_torque` and `max_error_pd`, and `cycles_per
 from __future__ import annotations
 
 import json
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -106,7 +108,38 @@ def run_closed_loop(
                      compute_delay is not used)
     encoder       -- what the controller measures (None: the exact state)
     on_tick       -- called after every tick (a progress bar's update)"""
+    (result,) = run_closed_loops(trajectory, (controller,), robot, step, compute_delay,
+                                 torque_limit, q0, qd0, (label,), delay_ticks, (encoder,),
+                                 on_tick)
+    return result
+
+
+def run_closed_loops(
+    trajectory: Trajectory,
+    controllers: Sequence[Controller],
+    robot: Robot | None = None,
+    step: float = DEFAULT_STEP,
+    compute_delay: float = 0.0,
+    torque_limit=None,
+    q0=None,
+    qd0=None,
+    labels: Sequence[str | None] | None = None,
+    delay_ticks: int = 0,
+    encoders: Sequence | None = None,
+    on_tick: Callable[[], None] | None = None,
+) -> tuple[LoopResult, ...]:
+    """`run_closed_loop` of each of `controllers` on its own copy of the arm, in lockstep:
+    one batched plant (apacc/servo/plant.py) advances every copy at once, so a tick's
+    dynamics evaluations serve all the runs.  The runs do not interact; each gives what
+    `run_closed_loop` of its controller alone gives, to rounding.  labels, encoders: one
+    per controller (None: the defaults of `run_closed_loop`); on_tick is called once per
+    tick of all runs.  The other arguments are those of `run_closed_loop`, for every run."""
     robot = robot if robot is not None else puma560()
+    runs = len(controllers)
+    labels = tuple(labels) if labels is not None else (None,) * runs
+    encoders = tuple(encoders) if encoders is not None else (None,) * runs
+    if not runs or len(labels) != runs or len(encoders) != runs:
+        raise ApaccError(f"closed loop: {runs} controllers need as many labels and encoders")
     if trajectory.joints != robot.n:
         raise ApaccError(f"trajectory has {trajectory.joints} joints, {robot.name} has {robot.n}")
     if delay_ticks not in (0, 1):
@@ -115,50 +148,57 @@ def run_closed_loop(
         raise ApaccError(
             f"compute delay {compute_delay} s must be in [0, tick = {trajectory.tick} s)"
         )
+    start = [trajectory.q[0] if q0 is None else q0, trajectory.qd[0] if qd0 is None else qd0]
     plant = Plant(
         robot,
-        trajectory.q[0] if q0 is None else q0,
-        trajectory.qd[0] if qd0 is None else qd0,
+        *(np.tile(np.asarray(x, dtype=np.float64), (runs, 1)) for x in start),
         step=step,
         torque_limit=torque_limit,
-        encoder=encoder,
     )
     ticks, per = trajectory.ticks, trajectory.ticks_per_segment
     q_d, qd_d, qdd_d = trajectory.desired(np.arange(ticks))
     words = trajectory.host_word_table().reshape(trajectory.segments, -1)
-    q_actual, qd_actual = np.empty_like(q_d), np.empty_like(q_d)
-    applied = np.empty_like(q_d)
+    q_actual, qd_actual = np.empty((runs,) + q_d.shape), np.empty((runs,) + q_d.shape)
+    applied = np.empty((runs,) + q_d.shape)
+    tau = np.empty((runs, robot.n))
     previous = None
     for j in range(ticks):
-        q_actual[j], qd_actual[j] = plant.q, plant.qd
-        q, qd = plant.sample()
+        q_actual[:, j], qd_actual[:, j] = plant.q, plant.qd
         segment = j // per
         setpoint = SetpointState(
             j, segment, j - segment * per, words[segment], q_d[j], qd_d[j], qdd_d[j]
         )
-        tau = _torque(controller(j, q, qd, setpoint), robot, j)
+        for r, controller in enumerate(controllers):
+            encoder = encoders[r]
+            q, qd = ((plant.q[r].copy(), plant.qd[r].copy()) if encoder is None
+                     else encoder.read(plant.q[r], plant.qd[r]))
+            tau[r] = _torque(controller(j, q, qd, setpoint), robot, j)
         if delay_ticks:  # the torque of the previous tick's sample holds this tick
             held = tau if previous is None else previous
             plant.hold(held, trajectory.tick)
-            applied[j] = plant.applied(held)
+            applied[:, j] = plant.applied(held)
         else:
             plant.hold(tau if previous is None else previous, compute_delay)
             plant.hold(tau, trajectory.tick - compute_delay)
-            applied[j] = plant.applied(tau)
-        previous = tau
+            applied[:, j] = plant.applied(tau)
+        previous = tau.copy()
         if on_tick is not None:
             on_tick()
-    return LoopResult(
-        label=label if label is not None else str(getattr(controller, "label", "controller")),
-        trajectory=trajectory.name,
-        tick=trajectory.tick,
-        time=trajectory.tick_times(),
-        q_desired=q_d,
-        qd_desired=qd_d,
-        q_actual=q_actual,
-        qd_actual=qd_actual,
-        tau=applied,
-        cycles_per_tick=getattr(controller, "cycles_per_tick", None),
+    return tuple(
+        LoopResult(
+            label=label if label is not None else str(getattr(controller, "label",
+                                                                "controller")),
+            trajectory=trajectory.name,
+            tick=trajectory.tick,
+            time=trajectory.tick_times(),
+            q_desired=q_d,
+            qd_desired=qd_d,
+            q_actual=q_actual[r],
+            qd_actual=qd_actual[r],
+            tau=applied[r],
+            cycles_per_tick=getattr(controller, "cycles_per_tick", None),
+        )
+        for r, (controller, label) in enumerate(zip(controllers, labels, strict=True))
     )
 
 

@@ -10,7 +10,9 @@ with `apacc.dynamics.rk4_step` (from the Newton-Euler Eqs. 3-9) to rounding; any
 takes `apacc.dynamics.rk4_step` itself.  The encoders and tachometers are ideal unless an `encoder`
 (apacc/servo/conditions.py: quantisation and noise) is given: `sample()` returns the exact
 state, or what that encoder reads of it.  An optional `torque_limit` saturates the
-amplifiers.
+amplifiers.  The state may be one arm, (n,) arrays, or a batch of independent copies of it,
+(rows, n) arrays advanced together (one dynamics evaluation serves every row: the closed
+loop runs its controllers in lockstep, apacc/servo/closed_loop.py).
 """
 
 from __future__ import annotations
@@ -30,7 +32,8 @@ the loop reports (docs/servo.md, "Plant"), at a quarter of the cost."""
 
 
 class Plant:
-    """State (q, qd) of `robot` at time `time`, advanced by `hold(tau, duration)`."""
+    """State (q, qd) of `robot` at time `time`, advanced by `hold(tau, duration)`: (n,)
+    arrays, or (rows, n) for a batch of arms (then `tau` is (rows, n) too)."""
 
     def __init__(
         self,
@@ -49,7 +52,7 @@ class Plant:
         self.gravity = gravity
         self.dynamics = ArmDynamics(robot, gravity) if ArmDynamics.fits(robot) else None
         self.q = _joint_vector(robot, q, "q")
-        self.qd = _joint_vector(robot, qd, "qd")
+        self.qd = _joint_vector(robot, qd, "qd", self.q.shape)
         self.torque_limit = None
         if torque_limit is not None:
             limit = np.broadcast_to(np.asarray(torque_limit, dtype=np.float64), (robot.n,))
@@ -68,7 +71,7 @@ class Plant:
 
     def applied(self, tau) -> np.ndarray:
         """The torque the amplifiers deliver for a commanded `tau` (saturated if limited)."""
-        tau = _joint_vector(self.robot, tau, "tau")
+        tau = _joint_vector(self.robot, tau, "tau", self.q.shape)
         if self.torque_limit is None:
             return tau
         return np.clip(tau, -self.torque_limit, self.torque_limit)
@@ -89,14 +92,20 @@ class Plant:
         self.q, self.qd = q, qd
         self.time += duration
 
-    def energy(self) -> float:
-        """Kinetic plus potential energy (J), zero potential at the base origin."""
-        kinetic = kinetic_energy(self.robot, self.q, self.qd)
-        return float(kinetic + potential_energy(self.robot, self.q, self.gravity))
+    def energy(self):
+        """Kinetic plus potential energy (J), zero potential at the base origin: a float, or
+        one per row of a batch."""
+        energy = (kinetic_energy(self.robot, self.q, self.qd)
+                  + potential_energy(self.robot, self.q, self.gravity))
+        return float(energy) if self.q.ndim == 1 else energy
 
 
-def _joint_vector(robot: Robot, value, name: str) -> np.ndarray:
+def _joint_vector(robot: Robot, value, name: str, shape=None) -> np.ndarray:
+    """`value` as float64 joint values: (n,) or (rows, n), or exactly `shape` if given."""
     vector = np.array(value, dtype=np.float64)
-    if vector.shape != (robot.n,) or not np.all(np.isfinite(vector)):
-        raise ApaccError(f"plant: {name} must be {robot.n} finite numbers, got {value!r}")
+    fits = (vector.shape == shape if shape is not None
+            else vector.ndim in (1, 2) and vector.shape[-1] == robot.n and vector.size)
+    if not fits or not np.all(np.isfinite(vector)):
+        rows = "" if shape is None or len(shape) == 1 else " rows of"
+        raise ApaccError(f"plant: {name} must be{rows} {robot.n} finite numbers, got {value!r}")
     return vector

@@ -13,7 +13,12 @@ import numpy as np
 import pytest
 
 from apacc.errors import ApaccError
-from apacc.servo.closed_loop import format_loop_table, loop_report, run_closed_loop
+from apacc.servo.closed_loop import (
+    format_loop_table,
+    loop_report,
+    run_closed_loop,
+    run_closed_loops,
+)
 from apacc.servo.controllers import KP, KV, ComputedTorque, JointPD
 from apacc.servo.trajectory import Trajectory
 
@@ -154,3 +159,38 @@ def test_bad_controller_output(robot, moving):
 def test_joint_count_must_match(robot):
     with pytest.raises(ApaccError, match="has 2 joints"):
         run_closed_loop(Trajectory(q=np.zeros((2, 2)), qd=np.zeros((2, 2))), JointPD(robot), robot)
+
+
+def test_lockstep_runs_equal_the_runs_alone(robot, moving, ct_run, pd_run):
+    """run_closed_loops shares one batched plant; each run is what it is alone."""
+    ticks = []
+    both = run_closed_loops(moving, (ComputedTorque(robot), JointPD(robot)), robot,
+                            labels=(None, "joint_pd"), on_tick=lambda: ticks.append(1))
+    assert [r.label for r in both] == ["computed_torque", "joint_pd"]
+    assert len(ticks) == moving.ticks
+    for lockstep, alone in zip(both, (ct_run, pd_run), strict=True):
+        np.testing.assert_allclose(lockstep.q_actual, alone.q_actual, rtol=0, atol=1e-13)
+        np.testing.assert_allclose(lockstep.qd_actual, alone.qd_actual, rtol=0, atol=1e-11)
+        np.testing.assert_allclose(lockstep.tau, alone.tau, rtol=1e-12, atol=1e-12)
+
+
+def test_lockstep_delays_and_encoders_per_run(robot, moving):
+    """Delays act on every run; each run reads its own encoder."""
+    from apacc.servo.conditions import Encoder
+
+    piece = Trajectory(q=moving.q[:2], qd=moving.qd[:2], name="piece")
+    for options in ({"delay_ticks": 1}, {"compute_delay": 3e-4}):
+        encoders = (Encoder(bits=12, seed=1), None)
+        both = run_closed_loops(piece, (JointPD(robot), JointPD(robot)), robot,
+                                labels=("coarse", "exact"), encoders=encoders, **options)
+        coarse = run_closed_loop(piece, JointPD(robot), robot, encoder=Encoder(bits=12, seed=1),
+                                 **options)
+        exact = run_closed_loop(piece, JointPD(robot), robot, **options)
+        np.testing.assert_allclose(both[0].q_actual, coarse.q_actual, rtol=0, atol=1e-13)
+        np.testing.assert_allclose(both[1].q_actual, exact.q_actual, rtol=0, atol=1e-13)
+        assert np.max(np.abs(both[0].q_actual - both[1].q_actual)) > 1e-6
+
+
+def test_lockstep_needs_a_label_and_an_encoder_per_controller(robot, moving):
+    with pytest.raises(ApaccError, match="2 controllers need as many labels"):
+        run_closed_loops(moving, (JointPD(robot), JointPD(robot)), robot, labels=("a",))

@@ -73,3 +73,20 @@ def test_bad_plant_arguments(robot, kwargs, message):
     args = {"q": HOME, "qd": np.zeros(6)} | kwargs
     with pytest.raises(ApaccError, match=message):
         Plant(robot, **args)
+
+
+def test_a_batch_of_arms_advances_like_each_arm_alone(robot):
+    tau = np.array([[1.0, -2.0, 0.5, 0.01, 0.0, 0.001], [0.0, 30.0, 5.0, 0.0, 0.01, 0.0]])
+    start = np.array([HOME, np.array(HOME) + 0.3])
+    rates = np.array([MOVING, -MOVING])
+    batch = Plant(robot, start, rates, torque_limit=[25, 25, 25, 1, 1, 1])
+    batch.hold(tau, 2.5e-3)
+    for row in range(2):
+        alone = Plant(robot, start[row], rates[row], torque_limit=[25, 25, 25, 1, 1, 1])
+        alone.hold(tau[row], 2.5e-3)
+        np.testing.assert_allclose(batch.q[row], alone.q, rtol=0, atol=1e-14)
+        np.testing.assert_allclose(batch.qd[row], alone.qd, rtol=0, atol=1e-12)
+        assert batch.energy()[row] == pytest.approx(alone.energy(), rel=1e-12)
+    np.testing.assert_array_equal(batch.applied(tau)[1], [0.0, 25.0, 5.0, 0.0, 0.01, 0.0])
+    with pytest.raises(ApaccError, match="tau must be rows of 6 finite numbers"):
+        batch.hold(np.zeros(6), 1e-3)

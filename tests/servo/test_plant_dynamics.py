@@ -3,6 +3,8 @@ and the plant's integration error against a finer reference (docs/servo.md, "Pla
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -64,3 +66,16 @@ def test_default_step_integrates_the_loop_to_1e_11_rad_of_a_fine_reference(robot
     assert DEFAULT_STEP == default.tick
     assert np.max(np.abs(ours.q_actual - fine.q_actual)) < 1e-11
     assert np.max(np.abs(ours.qd_actual - fine.qd_actual)) < 1e-8
+
+
+def test_offsets_friction_and_armature_agree_with_the_reference():
+    """Joint offsets, viscous and Coulomb friction and armature take the fast path too."""
+    base = puma560()
+    robot = replace(base, theta=np.linspace(-0.5, 0.4, 6), viscous=np.linspace(0.5, 0.1, 6),
+                    coulomb=np.linspace(0.3, 0.05, 6), armature=np.linspace(1.2, 0.2, 6))
+    assert ArmDynamics.fits(robot)
+    rng = np.random.default_rng(11)
+    q, qd, tau = (rng.uniform(-2, 2, (7, 6)) for _ in range(3))
+    expected = forward_dynamics(robot, q, qd, tau)
+    np.testing.assert_allclose(ArmDynamics(robot).accelerations(q, qd, tau), expected,
+                               rtol=1e-10, atol=1e-10 * np.max(np.abs(expected)))
