@@ -84,9 +84,11 @@ class Plant:
         steps = max(1, math.ceil(duration / self.step - 1e-9))
         dt = duration / steps
         q, qd = self.q, self.qd
-        for _ in range(steps):
-            q, qd = (rk4_step(self.robot, q, qd, tau, dt, self.gravity) if self.dynamics is None
-                     else self.dynamics.rk4_step(q, qd, tau, dt))
+        if self.dynamics is not None:
+            q, qd = self.dynamics.rk4_step(q, qd, tau, dt, steps)
+        else:
+            for _ in range(steps):
+                q, qd = rk4_step(self.robot, q, qd, tau, dt, self.gravity)
         if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
             raise ApaccError(f"plant: the arm's state is no longer finite at t = {self.time:.6g} s")
         self.q, self.qd = q, qd

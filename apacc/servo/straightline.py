@@ -1,0 +1,159 @@
+"""Straight-line Python from a traced scalar computation (used by apacc/servo/plant_dynamics.py).
+
+A function written with + - * / on numbers can be run once on `Term`s instead of floats:
+every operation with a Term records one line of Python, and the lines become a function of
+the inputs (`Trace.compile`).  Numbers that are not Terms (the robot's constants) are
+computed at trace time, so the generated code keeps only what depends on the inputs, and
+operations whose result is known exactly are not emitted: x * 0 = 0, x * 1 = x, x * -1 = -x,
+x + 0 = x, x - 0 = x, 0 - x = -x, x / 1 = x, -(-x) = x.  An operation already recorded on the same
+operands is not recorded again (common subexpressions).  Each emitted line is the
+operation the float computation would do, in the same order, so the generated function
+returns what the function itself returns on floats, up to the sign of a zero.
+
+For a small arm the per-operation cost of numpy on tiny arrays dominates an evaluation of its
+dynamics; generated straight-line float code does the same arithmetic without it (issue 15).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+
+
+class Term:
+    """A value of the traced computation: a local variable of the generated code."""
+
+    __slots__ = ("name", "trace")
+
+    def __init__(self, trace: Trace, name: str):
+        self.trace = trace
+        self.name = name
+
+    def __add__(self, other):
+        return self.trace.binary("+", self, other)
+
+    def __radd__(self, other):
+        return self.trace.binary("+", other, self)
+
+    def __sub__(self, other):
+        return self.trace.binary("-", self, other)
+
+    def __rsub__(self, other):
+        return self.trace.binary("-", other, self)
+
+    def __mul__(self, other):
+        return self.trace.binary("*", self, other)
+
+    def __rmul__(self, other):
+        return self.trace.binary("*", other, self)
+
+    def __truediv__(self, other):
+        return self.trace.binary("/", self, other)
+
+    def __rtruediv__(self, other):
+        return self.trace.binary("/", other, self)
+
+    def __neg__(self):
+        return self.trace.negate(self)
+
+
+Value = Term | float
+
+
+class Trace:
+    """The lines recorded so far, and the inputs they may read."""
+
+    def __init__(self) -> None:
+        self.lines: list[str] = []
+        self.emitted = 0  # lines of the last compiled function
+        self._known: dict[tuple, Term] = {}
+        self._negated: dict[str, Term] = {}  # name of -x: x
+        self._operands: list[tuple[str, ...]] = []  # the Terms each line reads
+
+    def input(self, name: str) -> Term:
+        """An argument of the generated function."""
+        return Term(self, name)
+
+    def _record(self, key: tuple, expression: str, operands: tuple[str, ...]) -> Term:
+        term = self._known.get(key)
+        if term is None:
+            term = self._known[key] = Term(self, f"t{len(self.lines)}")
+            self.lines.append(f"{term.name} = {expression}")
+            self._operands.append(operands)
+        return term
+
+    def binary(self, op: str, a: Value, b: Value) -> Value:
+        """a op b, folded where the result is known exactly."""
+        if not isinstance(a, Term | float | int) or not isinstance(b, Term | float | int):
+            return NotImplemented
+        if op == "*":
+            for x, y in ((a, b), (b, a)):
+                if not isinstance(x, Term):
+                    if x == 0:
+                        return 0.0
+                    if x == 1:
+                        return y
+                    if x == -1:
+                        return -y
+        elif op == "+":
+            if not isinstance(a, Term) and a == 0:
+                return b
+            if not isinstance(b, Term) and b == 0:
+                return a
+        elif op == "-":
+            if not isinstance(b, Term) and b == 0:
+                return a
+            if not isinstance(a, Term) and a == 0:
+                return -b
+        elif op == "/" and not isinstance(b, Term) and b == 1:
+            return a
+        left, right = _text(a), _text(b)
+        if op in "+*" and right < left:  # commutative: one key for both orders
+            key = (op, right, left)
+        else:
+            key = (op, left, right)
+        return self._record(key, f"{left} {op} {right}", _names(a, b))
+
+    def negate(self, a: Term) -> Term:
+        """-a; -(-x) is x."""
+        inner = self._negated.get(a.name)
+        if inner is not None:
+            return inner
+        term = self._record(("neg", a.name), f"-{a.name}", (a.name,))
+        self._negated[term.name] = a
+        return term
+
+    def call(self, function: str, a: Value) -> Value:
+        """function(a), a name the generated code is given (`compile`'s namespace)."""
+        return self._record((function, _text(a)), f"{function}({_text(a)})", _names(a))
+
+    def compile(self, name: str, arguments: Sequence[str], results: Sequence[Value],
+                namespace: dict) -> Callable:
+        """The function `name(*arguments)` returning the tuple of `results`; lines whose
+        value no result needs are left out."""
+        live = set(_names(*results))
+        kept = []
+        for line, operands in zip(reversed(self.lines), reversed(self._operands), strict=True):
+            if line.split(" = ", 1)[0] in live:
+                kept.append(line)
+                live.update(operands)
+        body = "\n    ".join(reversed(kept)) or "pass"
+        returned = ", ".join(_text(r) for r in results)
+        source = f"def {name}({', '.join(arguments)}):\n    {body}\n    return ({returned},)\n"
+        self.emitted = len(kept)
+        scope = dict(namespace)
+        exec(compile(source, f"<apacc {name}>", "exec"), scope)
+        return scope[name]
+
+
+def _names(*values: Value) -> tuple[str, ...]:
+    return tuple(v.name for v in values if isinstance(v, Term))
+
+
+def _text(value: Value) -> str:
+    if isinstance(value, Term):
+        return value.name
+    value = float(value)
+    if not math.isfinite(value):
+        raise ValueError(f"straight-line code: constant {value!r} is not finite")
+    return repr(value)
