@@ -229,10 +229,11 @@ def _program_image(path: str | None, robot: str | None, description):
     """(Image, name) of the controller's program: a .bin, the generated torque program of
     --robot, or the bundled servo example compiled."""
     from apacc.backend.container import load
-    from apacc.compiler import compile_text
 
     if path is not None:
         return load(path), path
+    from apacc.compiler import compile_text  # only to compile: a BIN needs none of it
+
     if robot is not None:
         from apacc.gen import generate
 
