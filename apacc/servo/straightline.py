@@ -17,6 +17,8 @@ dynamics; generated straight-line float code does the same arithmetic without it
 from __future__ import annotations
 
 import math
+import re
+from collections import Counter
 from collections.abc import Callable, Sequence
 
 
@@ -71,7 +73,10 @@ class Trace:
         self._operands: list[tuple[str, ...]] = []  # the Terms each line reads
 
     def input(self, name: str) -> Term:
-        """An argument of the generated function."""
+        """An argument of the generated function (not of the form t<digits>, the names of
+        recorded lines)."""
+        if not name.isidentifier() or _TERM.fullmatch(name):
+            raise ValueError(f"straight-line code: {name!r} cannot name an input")
         return Term(self, name)
 
     def _record(self, key: tuple, expression: str, operands: tuple[str, ...]) -> Term:
@@ -129,21 +134,53 @@ class Trace:
 
     def compile(self, name: str, arguments: Sequence[str], results: Sequence[Value],
                 namespace: dict) -> Callable:
-        """The function `name(*arguments)` returning the tuple of `results`; lines whose
-        value no result needs are left out."""
+        """The function `name(*arguments)` returning the tuple of `results`.  Lines whose
+        value no result needs are left out; a value used once is written into the line
+        that uses it, in parentheses (the same operations in the same order, fewer local
+        variables)."""
+        returned = [_text(r) for r in results]
         live = set(_names(*results))
         kept = []
         for line, operands in zip(reversed(self.lines), reversed(self._operands), strict=True):
-            if line.split(" = ", 1)[0] in live:
-                kept.append(line)
+            target = line.split(" = ", 1)[0]
+            if target in live:
+                kept.append((target, line.split(" = ", 1)[1], operands))
                 live.update(operands)
-        body = "\n    ".join(reversed(kept)) or "pass"
-        returned = ", ".join(_text(r) for r in results)
-        source = f"def {name}({', '.join(arguments)}):\n    {body}\n    return ({returned},)\n"
+        kept.reverse()
+        uses = Counter(returned)
+        for _, _, operands in kept:
+            uses.update(operands)
+        inline: dict[str, tuple[str, int]] = {}  # name: (expression, parenthesis depth)
+
+        body = []
+        for target, expression, _ in kept:
+            depth = 0
+
+            def substitute(match: re.Match) -> str:
+                nonlocal depth
+                text = match.group(0)
+                if text not in inline:
+                    return text
+                inner, level = inline.pop(text)
+                depth = max(depth, level + 1)
+                return f"({inner})"
+
+            expression = _TERM.sub(substitute, expression)
+            if uses[target] == 1 and target not in returned and depth < _MAX_DEPTH:
+                inline[target] = expression, depth
+            else:
+                body.append(f"{target} = {expression}")
         self.emitted = len(kept)
+        lines = "\n    ".join(body) or "pass"
+        source = (f"def {name}({', '.join(arguments)}):\n    {lines}\n"
+                  f"    return ({', '.join(returned)},)\n")
         scope = dict(namespace)
         exec(compile(source, f"<apacc {name}>", "exec"), scope)
         return scope[name]
+
+
+_TERM = re.compile(r"\bt[0-9]+\b")  # a recorded line's name in an expression
+_MAX_DEPTH = 40  # nested parentheses per line, well inside the parser's limit
 
 
 def _names(*values: Value) -> tuple[str, ...]:

@@ -58,3 +58,19 @@ def test_calls_and_constants():
     assert f(0.3) == (math.sin(0.3) * 2.5, 1.0)
     with pytest.raises(ValueError, match="not finite"):
         trace.compile("h", ["x"], [x * math.inf], {})
+
+
+def test_a_long_chain_of_single_uses_compiles():
+    """Values used once are written into their user, but never nested past the parser."""
+    trace = Trace()
+    x = trace.input("x")
+    total = x
+    for k in range(1000):
+        total = total * 1.0001 + float(k)
+    f = trace.compile("chain", ["x"], [total], {})
+    expected = 0.5
+    for k in range(1000):
+        expected = expected * 1.0001 + float(k)
+    assert f(0.5) == (expected,)
+    with pytest.raises(ValueError, match="cannot name an input"):
+        trace.input("t3")
