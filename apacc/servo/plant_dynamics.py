@@ -291,19 +291,21 @@ def _mass_matrix(model: _Model, rot) -> list:
 
 
 def _ldl_solve(mass, rhs) -> list:
-    """x with mass x = rhs, by mass = L diag(d) L^T (mass symmetric positive definite)."""
+    """x with mass x = rhs, by mass = L diag(d) L^T (mass symmetric positive definite);
+    w[j][k] = L_jk d_k is kept, so each term of a sum is one multiply."""
     n = len(rhs)
     low = [[0.0] * n for _ in range(n)]
     diag = [0.0] * n
     for j in range(n):
+        w = [low[j][k] * diag[k] for k in range(j)]
         value = mass[j][j]
         for k in range(j):
-            value = value - low[j][k] * low[j][k] * diag[k]
+            value = value - low[j][k] * w[k]
         diag[j] = value
         for i in range(j + 1, n):
             value = mass[i][j]
             for k in range(j):
-                value = value - low[i][k] * low[j][k] * diag[k]
+                value = value - low[i][k] * w[k]
             low[i][j] = value / diag[j]
     y = list(rhs)
     for i in range(n):
