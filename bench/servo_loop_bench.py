@@ -2,7 +2,7 @@
 loop"): examples/ne_servo.apl compiled and run on the simulated APAC, servoing the simulated
 PUMA 560 along the bundled default trajectory, against the PUMA's joint PD.
 
-    /work/venv/bin/python bench/servo_loop_bench.py
+    python bench/servo_loop_bench.py
 
 Prints one table: PM words; the chip's cycles per tick with and without PM refresh (the
 worst tick, a set point's first, and the worst other tick) and microseconds per tick at
@@ -23,8 +23,9 @@ import numpy as np
 
 from apacc.compiler import Options, compile_text
 from apacc.dynamics import puma560
-from apacc.servo import JointPD, default_trajectory, run_closed_loop
+from apacc.servo import JointPD, default_trajectory, run_closed_loop, run_closed_loops
 from apacc.servo.apac_controller import ApacController
+from apacc.servo.plant import DEFAULT_STEP
 from apacc.servo.trajectory import Trajectory
 
 SOURCE = Path(__file__).resolve().parents[1] / "examples" / "ne_servo.apl"
@@ -43,12 +44,13 @@ def main() -> None:
 
     chip = Timed(ApacController(image))
     start = time.perf_counter()
-    apac = run_closed_loop(trajectory, chip, robot)
-    apac_s = time.perf_counter() - start
+    apac, pd = run_closed_loops(trajectory, (chip, JointPD(robot)), robot)
+    loop_s = time.perf_counter() - start
     sim_s, chip = chip.seconds, chip.controller
-    start = time.perf_counter()
-    pd = run_closed_loop(trajectory, JointPD(robot), robot)
-    pd_s = time.perf_counter() - start
+    fine = run_closed_loops(trajectory, (ApacController(image), JointPD(robot)), robot,
+                            step=DEFAULT_STEP / 4)
+    drift = [float(np.max(np.abs(run.q_actual - ref.q_actual)))
+             for run, ref in zip((apac, pd), fine, strict=True)]
 
     on, off = chip.timing(), no_refresh.timing()
     cycle_us = chip.machine.cycle_us
@@ -78,9 +80,13 @@ def main() -> None:
         ("rms error, joint PD (rad)", f"{_rms(pd):.3e}",
          f"per joint {_joints(pd.rms_error_per_joint)}"),
         ("max error ratio PD / computed torque", f"{pd.max_error / apac.max_error:.0f}", ""),
-        ("wall time, APAC loop (s)", f"{apac_s:.1f}",
-         f"simulator {sim_s:.1f} s, {chip.session.cycles / sim_s / 1e6:.2f} M cycles/s"),
-        ("wall time, PD loop (s)", f"{pd_s:.1f}", ""),
+        ("integration error, APAC run (rad)", f"{drift[0]:.1e}",
+         f"max |q| difference, {DEFAULT_STEP * 1e3:g} ms RK4 step against "
+         f"{DEFAULT_STEP * 250:g} ms"),
+        ("integration error, PD run (rad)", f"{drift[1]:.1e}", "the same"),
+        ("wall time, both runs in lockstep (s)", f"{loop_s:.1f}",
+         f"simulator {sim_s:.1f} s ({chip.session.cycles / sim_s / 1e6:.2f} M cycles/s), "
+         f"plant and the rest {loop_s - sim_s:.1f} s"),
     ]
     width = max(len(r[0]) for r in rows)
     for name, value, note in rows:
