@@ -89,14 +89,18 @@ def word_of(value) -> int | None:
 
 
 def words_of(registers: list) -> list:
-    """`word_of` of every register value, vectorised for the usual (float or None) ones."""
-    plain = [v if type(v) is float else 0.0 for v in registers]
-    out = np.asarray(plain, dtype=np.float64).astype(np.float32).view(np.uint32).tolist()
-    for i, v in enumerate(registers):
-        if type(v) is not float:
-            out[i] = word_of(v)
-        elif v == 0.0:
-            out[i] = 0  # every zero is the word 0, -0.0 included
+    """`word_of` of every register value, vectorised for the usual ones (floats and None:
+    None becomes nan in a float64 array, and no float a register holds is nan)."""
+    try:
+        values = np.array(registers, dtype=np.float64)
+    except TypeError:  # a NonFiniteWord
+        return [word_of(v) for v in registers]
+    out = values.astype(np.float32).view(np.uint32).tolist()
+    for i in np.flatnonzero(np.isnan(values)).tolist():
+        out[i] = None
+    for i in np.flatnonzero(values == 0.0).tolist():  # every zero is the word 0, -0.0 too
+        v = registers[i]
+        out[i] = v.word if type(v) is ZeroWord else 0
     return out
 
 
