@@ -5,7 +5,10 @@ every operation with a Term records one line of Python, and the lines become a f
 the inputs (`Trace.compile`).  Numbers that are not Terms (the robot's constants) are
 computed at trace time, so the generated code keeps only what depends on the inputs, and
 operations whose result is known exactly are not emitted: x * 0 = 0, x * 1 = x, x * -1 = -x,
-x + 0 = x, x - 0 = x, 0 - x = -x, x / 1 = x, -(-x) = x.  An operation already recorded on the same
+x + 0 = x, x - 0 = x, 0 - x = -x, x / 1 = x, and negations move into constants or
+turn the operation around: -(-x) = x, -(x k) = x (-k), (-x) k = x (-k), a + (-b) = a - b,
+(-a) + b = b - a, a - (-b) = a + b, (-a)(-b) = a b, (-x) / k = x / (-k) (all exact in IEEE
+arithmetic).  An operation already recorded on the same
 operands is not recorded again (common subexpressions).  Each emitted line is the
 operation the float computation would do, in the same order, so the generated function
 returns what the function itself returns on floats, up to the sign of a zero.
@@ -70,6 +73,7 @@ class Trace:
         self.emitted = 0  # lines of the last compiled function
         self._known: dict[tuple, Term] = {}
         self._negated: dict[str, Term] = {}  # name of -x: x
+        self._scaled: dict[str, tuple[Term, float]] = {}  # name of x k (k a constant): x, k
         self._operands: list[tuple[str, ...]] = []  # the Terms each line reads
 
     def input(self, name: str) -> Term:
@@ -91,6 +95,7 @@ class Trace:
         """a op b, folded where the result is known exactly."""
         if not isinstance(a, Term | float | int) or not isinstance(b, Term | float | int):
             return NotImplemented
+        minus_a, minus_b = self._inner(a), self._inner(b)  # x where a (b) is -x
         if op == "*":
             for x, y in ((a, b), (b, a)):
                 if not isinstance(x, Term):
@@ -100,33 +105,56 @@ class Trace:
                         return y
                     if x == -1:
                         return -y
+                    if self._inner(y) is not None:  # (-z) k = z (-k)
+                        return self.binary("*", self._inner(y), -x)
+            if minus_a is not None and minus_b is not None:
+                return self.binary("*", minus_a, minus_b)
         elif op == "+":
             if not isinstance(a, Term) and a == 0:
                 return b
             if not isinstance(b, Term) and b == 0:
                 return a
+            if minus_b is not None:
+                return self.binary("-", a, minus_b)
+            if minus_a is not None:
+                return self.binary("-", b, minus_a)
         elif op == "-":
             if not isinstance(b, Term) and b == 0:
                 return a
             if not isinstance(a, Term) and a == 0:
                 return -b
-        elif op == "/" and not isinstance(b, Term) and b == 1:
-            return a
+            if minus_b is not None:
+                return self.binary("+", a, minus_b)
+        elif op == "/":
+            if not isinstance(b, Term) and b == 1:
+                return a
+            if not isinstance(b, Term) and minus_a is not None:  # (-z) / k = z / (-k)
+                return self.binary("/", minus_a, -b)
         left, right = _text(a), _text(b)
         if op in "+*" and right < left:  # commutative: one key for both orders
             key = (op, right, left)
         else:
             key = (op, left, right)
-        return self._record(key, f"{left} {op} {right}", _names(a, b))
+        term = self._record(key, f"{left} {op} {right}", _names(a, b))
+        if op == "*" and not (isinstance(a, Term) and isinstance(b, Term)):
+            self._scaled[term.name] = (a, b) if isinstance(a, Term) else (b, a)
+        return term
 
-    def negate(self, a: Term) -> Term:
-        """-a; -(-x) is x."""
+    def negate(self, a: Term) -> Value:
+        """-a; -(-x) is x and -(x k) is x (-k)."""
         inner = self._negated.get(a.name)
         if inner is not None:
             return inner
+        if a.name in self._scaled:
+            x, k = self._scaled[a.name]
+            return self.binary("*", x, -k)
         term = self._record(("neg", a.name), f"-{a.name}", (a.name,))
         self._negated[term.name] = a
         return term
+
+    def _inner(self, value: Value) -> Term | None:
+        """x if `value` is the recorded -x, else None."""
+        return self._negated.get(value.name) if isinstance(value, Term) else None
 
     def call(self, function: str, a: Value) -> Value:
         """function(a), a name the generated code is given (`compile`'s namespace)."""

@@ -38,9 +38,25 @@ def test_exact_identities_and_repeats_are_not_emitted():
     trace, _ = _compiled(_poly, 2)
     # u = x * y (x * 1.0, + 0.0 and - 0.0 * x folded), shared by u + x * y; -(u * -1.0) is u
     assert trace.lines == ["t0 = a0 * a1", "t1 = t0 + t0", "t2 = a1 * a1", "t3 = 1.0 + t2",
-                           "t4 = t1 / t3", "t5 = -t0", "t6 = -a0", "t7 = t6 + t0",
+                           "t4 = t1 / t3", "t5 = -t0", "t6 = -a0", "t7 = t0 - a0",
                            "t8 = 3.0 * t0"]
-    assert trace.emitted == 8  # t5 = -t0 is not needed: -(-u) is u
+    assert trace.emitted == 7  # -(-u) is u and (-x) + u is u - x: t5, t6 are not needed
+
+
+def _signs(x, y):
+    """Negations that move into constants or turn an operation around."""
+    nx, ny = -x, -(y * 2.5)
+    return (nx * 3.0, ny + x, nx + y, x - ny, nx * ny, nx / 4.0, -ny, (-(x * y)) - nx)
+
+
+@settings(max_examples=200, deadline=None)
+@given(x=numbers, y=numbers)
+def test_moved_negations_give_the_same_floats(x, y):
+    trace, f = _compiled(_signs, 2)
+    assert f(x, y) == _signs(x, y)
+    # one negation is left (-x, in (-x)(-(2.5 y)) = (-x)(y -2.5)); -(x y) - (-x) is x - x y
+    assert [line for line in trace.lines if " = -" in line] == ["t0 = -a0", "t10 = -t9"]
+    assert trace.lines[-1] == "t11 = a0 - t9" and trace.emitted == 11
 
 def test_commutative_operations_are_shared_in_either_order():
     trace = Trace()
