@@ -10,8 +10,10 @@ Modules, one job each:
 - sincos         -- sin and cos of the measured q with adds and multiplies only
 - oplist         -- straight-line add/multiply programs in float64 and APAC arithmetic
 - plant          -- the arm: RK4 under a zero-order-held torque, ideal encoders
+- plant_dynamics -- its forward dynamics as straight-line float code (issue 15)
+- straightline   -- straight-line Python from a traced scalar computation
 - controllers    -- computed torque (Eq. 13 with Eqs. 3-9) and the PUMA's joint PD
-- closed_loop    -- the loop, its result and report
+- closed_loop    -- the loop (several controllers in lockstep), its result and report
 - plot           -- desired vs actual and the errors (optional matplotlib)
 """
 

@@ -10,7 +10,7 @@ sample is applied over tick j+1 (a controller one whole tick late; tick 0 applie
 An `encoder` (apacc/servo/conditions.py) quantises and perturbs what the controller
 measures.  The arm starts exactly on the trajectory (q_0, qd_0) unless told otherwise.
 `run_closed_loops` runs several controllers in lockstep, each on its own copy of the arm,
-with one batched plant: a tick's dynamics evaluations then serve every run (issue 15).
+with one batched plant that advances every copy in one call per tick (issue 15).
 
 `LoopResult` keeps the desired and measured motion and the torques per tick, and reports the
 tracking error e = q_d - q per joint (maximum of |e| and RMS over the run).  `loop_report`
@@ -129,8 +129,9 @@ def run_closed_loops(
     on_tick: Callable[[], None] | None = None,
 ) -> tuple[LoopResult, ...]:
     """`run_closed_loop` of each of `controllers` on its own copy of the arm, in lockstep:
-    one batched plant (apacc/servo/plant.py) advances every copy at once, so a tick's
-    dynamics evaluations serve all the runs.  The runs do not interact; each gives what
+    one batched plant (apacc/servo/plant.py) advances every copy in one `hold` per tick, so
+    the runs share the per-tick work outside the controllers and the dynamics themselves.
+    The runs do not interact; each gives what
     `run_closed_loop` of its controller alone gives, to rounding.  labels, encoders: one
     per controller (None: the defaults of `run_closed_loop`); on_tick is called once per
     tick of all runs.  The other arguments are those of `run_closed_loop`, for every run."""

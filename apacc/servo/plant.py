@@ -4,15 +4,15 @@ torque, sampled by ideal encoders (docs/servo.md, "Plant").
 The torque the servo outputs at a tick is held by the amplifiers until the next one (a
 zero-order hold); over each hold interval the arm's state (q, qd) is advanced by classical
 RK4 steps of D(q) qdd = tau - b(q, qd) in equal steps no longer than `step`.  For an
-all-revolute standard-DH arm without offsets, friction or armature the dynamics are the
-base-frame form of apacc/servo/plant_dynamics.py, vectorised over the links, which agrees
-with `apacc.dynamics.rk4_step` (from the Newton-Euler Eqs. 3-9) to rounding; any other arm
+all-revolute standard-DH arm the dynamics are the straight-line float code of
+apacc/servo/plant_dynamics.py, whose steps agree with `apacc.dynamics.rk4_step` (from the
+Newton-Euler Eqs. 3-9) to rounding; any other arm
 takes `apacc.dynamics.rk4_step` itself.  The encoders and tachometers are ideal unless an `encoder`
 (apacc/servo/conditions.py: quantisation and noise) is given: `sample()` returns the exact
 state, or what that encoder reads of it.  An optional `torque_limit` saturates the
 amplifiers.  The state may be one arm, (n,) arrays, or a batch of independent copies of it,
-(rows, n) arrays advanced together (one dynamics evaluation serves every row: the closed
-loop runs its controllers in lockstep, apacc/servo/closed_loop.py).
+(rows, n) arrays advanced together by each `hold` (the closed loop runs its controllers in
+lockstep on one plant, apacc/servo/closed_loop.py).
 """
 
 from __future__ import annotations
