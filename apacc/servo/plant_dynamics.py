@@ -60,20 +60,12 @@ class ArmDynamics:
     def __init__(self, robot: Robot, gravity=None):
         self.n = robot.n
         model = _Model(robot, gravity)
-        trace = Trace()
-        names = [f"{kind}{i}" for kind in ("q", "qd", "tau") for i in range(self.n)]
-        inputs = [trace.input(name) for name in names]
-        n = self.n
-        angles = [x if theta == 0 else x + theta
-                  for x, theta in zip(inputs[:n], model.theta, strict=True)]
-        c = [trace.call("_cos", x) for x in angles]
-        s = [trace.call("_sin", x) for x in angles]
-        sign = [trace.call("_sign", x) if k else 0.0
-                for x, k in zip(inputs[n:2 * n], model.coulomb, strict=True)]
-        qdd = _forward_dynamics(model, c, s, inputs[n:2 * n], inputs[2 * n:], sign)
-        namespace = {"_cos": math.cos, "_sin": math.sin, "_sign": _sign}
-        self._kernel = trace.compile("accelerations", names, qdd, namespace)
-        self.operations = trace.emitted  # lines of the generated code
+        key = model.key()
+        if key not in _KERNELS:
+            _KERNELS[key] = _trace(model)
+            if len(_KERNELS) > _KERNELS_KEPT:
+                _KERNELS.pop(next(iter(_KERNELS)))
+        self._kernel, self.operations = _KERNELS[key]  # operations: lines of the code
 
     def accelerations(self, q, qd, tau) -> np.ndarray:
         """qdd solving D(q) qdd = tau - b(q, qd), for (n,) or (rows, n) arrays."""
@@ -118,6 +110,27 @@ def _rk4_steps(kernel, q: list, v: list, tau: list, dt: float, steps: int):
     return q, v
 
 
+_KERNELS: dict[tuple, tuple] = {}  # _Model.key(): (kernel, operations), the latest kept
+_KERNELS_KEPT = 16
+
+
+def _trace(model: _Model):
+    """(the generated accelerations(q0.., qd0.., tau0..) of `model`, its operation count)."""
+    n = model.n
+    trace = Trace()
+    names = [f"{kind}{i}" for kind in ("q", "qd", "tau") for i in range(n)]
+    inputs = [trace.input(name) for name in names]
+    angles = [x if theta == 0 else x + theta
+              for x, theta in zip(inputs[:n], model.theta, strict=True)]
+    c = [trace.call("_cos", x) for x in angles]
+    s = [trace.call("_sin", x) for x in angles]
+    sign = [trace.call("_sign", x) if k else 0.0
+            for x, k in zip(inputs[n:2 * n], model.coulomb, strict=True)]
+    qdd = _forward_dynamics(model, c, s, inputs[n:2 * n], inputs[2 * n:], sign)
+    namespace = {"_cos": math.cos, "_sin": math.sin, "_sign": _sign}
+    return trace.compile("accelerations", names, qdd, namespace), trace.emitted
+
+
 def _sign(x: float) -> float:
     """sign(x) as numpy's: -1, 0 or 1."""
     return float((x > 0) - (x < 0))
@@ -153,6 +166,14 @@ class _Model:
             r = np.asarray(self.rbar[i])
             shift = self.m[i] * (float(r @ r) * np.eye(3) - np.outer(r, r))
             self.inertia_at_origin.append((np.asarray(self.inertia[i]) + shift).tolist())
+
+
+    def key(self) -> tuple:
+        """Every constant the generated code depends on (equal keys: the same code)."""
+        return (self.n, tuple(self.ca), tuple(self.sa), tuple(self.a), tuple(self.d),
+                tuple(self.m), tuple(self.theta), tuple(self.viscous), tuple(self.coulomb),
+                tuple(self.armature), tuple(map(tuple, self.rbar)),
+                tuple(tuple(map(tuple, i)) for i in self.inertia), tuple(self.a0))
 
 
 def _snapped(x: float) -> float:

@@ -79,3 +79,18 @@ def test_offsets_friction_and_armature_agree_with_the_reference():
     expected = forward_dynamics(robot, q, qd, tau)
     np.testing.assert_allclose(ArmDynamics(robot).accelerations(q, qd, tau), expected,
                                rtol=1e-10, atol=1e-10 * np.max(np.abs(expected)))
+
+
+def test_the_generated_code_is_kept_per_robot_and_gravity():
+    """A second model of the same arm reuses its code; any other constant gets new code."""
+    robot = puma560()
+    heavy_robot = replace(robot, m=np.asarray(robot.m) * 1.1)
+    first, again = ArmDynamics(robot), ArmDynamics(puma560())
+    assert first._kernel is again._kernel and first.operations == 984
+    heavier, no_gravity = ArmDynamics(heavy_robot), ArmDynamics(robot, 0.0)
+    assert len({id(d._kernel) for d in (first, heavier, no_gravity)}) == 3
+    q, qd, tau = np.full(6, 0.3), np.linspace(-1, 1, 6), np.linspace(5, -5, 6)
+    for dynamics, model, gravity in ((heavier, heavy_robot, None), (no_gravity, robot, 0.0)):
+        expected = forward_dynamics(model, q, qd, tau, gravity)
+        np.testing.assert_allclose(dynamics.accelerations(q, qd, tau), expected, rtol=1e-10,
+                                   atol=1e-10)
