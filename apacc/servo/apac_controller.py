@@ -214,6 +214,9 @@ class ApacController(ChipController):
             layout = (ServoLayout.from_image(image) if image.metadata.get("blocks")
                       else ServoLayout.standard())
         self.layout = layout
+        self._setpoint_order = np.array(layout.setpoint, dtype=np.intp)
+        self._tick_order = np.array([j if kind == POSITION else layout.joints + j
+                                     for kind, j in layout.tick], dtype=np.intp)
         super().__init__(image, machine, refresh, label, "servo program")
         self._in_segment = 0  # ticks run in the current segment
 
@@ -223,10 +226,13 @@ class ApacController(ChipController):
         words: list[int] = []
         if setpoint.new_segment:
             sent = np.asarray(setpoint.host_words, dtype=np.uint32)
-            words.extend(int(sent[i]) for i in layout.setpoint)
-        measured = {POSITION: arith.words(np.asarray(q, dtype=np.float64)),
-                    RATE: arith.words(np.asarray(qd, dtype=np.float64))}
-        words.extend(int(measured[kind][j]) for kind, j in layout.tick)
+            words = sent[self._setpoint_order].tolist()
+        measured = arith.words(np.concatenate((np.asarray(q, dtype=np.float64),
+                                               np.asarray(qd, dtype=np.float64))))
+        if measured.size != 2 * layout.joints:
+            raise ApaccError(f"servo program: tick {tick} measured {measured.size} values; "
+                             f"the program reads q and qd of {layout.joints} joints")
+        words += measured[self._tick_order].tolist()  # q then qd, in the program's order
         return self._exchange(tick, words, layout.outputs, setpoint.new_segment)
 
     def _check_segment(self, setpoint: SetpointState) -> None:

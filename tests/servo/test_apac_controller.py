@@ -142,6 +142,9 @@ def test_a_program_writing_the_wrong_number_of_torques_is_reported(robot, piece)
     bad = ApacController(_one_joint_program(2), ServoLayout.standard(1))
     with pytest.raises(ApaccError, match="wrote 2 words at tick 0; a tick writes 1 torques"):
         bad(0, np.array([0.25]), np.array([0.0]), _state(one))
+    with pytest.raises(ApaccError, match="tick 0 measured 3 values; the program reads q and qd "
+                                         "of 1 joints"):
+        controller(0, np.array([0.25, 0.5]), np.array([0.0]), _state(one))
 
 
 def test_a_program_must_wait_for_the_first_set_point():
