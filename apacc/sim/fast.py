@@ -31,6 +31,7 @@ from apacc.sim.reference import HALT, ReferenceEngine
 from apacc.sim.state import Boundary, Counters, InFlight, MachineState
 
 _NO_LIMIT = 1 << 62
+_SHORT_STREAM = 64  # words; below it `stream_values` converts word by word
 
 
 class ZeroWord(float):
@@ -66,7 +67,10 @@ def value_of(word: int):
 
 
 def stream_values(stream: list[int]) -> list:
-    """`value_of` of every host word, vectorised for the usual (normal or zero) words."""
+    """`value_of` of every host word, vectorised for the usual (normal or zero) words of a
+    long stream (a closed loop's tick feeds a few dozen, for which numpy costs more)."""
+    if len(stream) < _SHORT_STREAM:
+        return [value_of(w) for w in stream]
     words = np.asarray(stream, dtype=np.uint32)
     out = arith.values(words).tolist()
     exp = (words >> np.uint32(23)) & np.uint32(0xFF)
