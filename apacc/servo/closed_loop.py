@@ -149,13 +149,10 @@ def run_closed_loops(
         raise ApaccError(
             f"compute delay {compute_delay} s must be in [0, tick = {trajectory.tick} s)"
         )
-    start = [trajectory.q[0] if q0 is None else q0, trajectory.qd[0] if qd0 is None else qd0]
-    plant = Plant(
-        robot,
-        *(np.tile(np.asarray(x, dtype=np.float64), (runs, 1)) for x in start),
-        step=step,
-        torque_limit=torque_limit,
-    )
+    q_start = np.asarray(trajectory.q[0] if q0 is None else q0, dtype=np.float64)
+    qd_start = np.asarray(trajectory.qd[0] if qd0 is None else qd0, dtype=np.float64)
+    plant = Plant(robot, np.tile(q_start, (runs, 1)), np.tile(qd_start, (runs, 1)), step=step,
+                  torque_limit=torque_limit)
     ticks, per = trajectory.ticks, trajectory.ticks_per_segment
     q_d, qd_d, qdd_d = trajectory.desired(np.arange(ticks))
     words = trajectory.host_word_table().reshape(trajectory.segments, -1)

@@ -271,8 +271,7 @@ def _mass_matrix(model: _Model, rot) -> list:
     n = model.n
     mass = [[0.0] * n for _ in range(n)]
     total, moment, inertia = model.m[n - 1], model.moment[n - 1], model.inertia_at_origin[n - 1]
-    composites = [None] * n
-    composites[n - 1] = (total, moment, inertia)
+    composites = {n - 1: (total, moment, inertia)}  # link: (M, h, J) of links link..n
     for i in range(n - 1, 0, -1):  # links i.. into frame i-1, about O_{i-1}, plus link i-1
         r = rot[i].matrix()
         origin = rot[i].apply(model.step[i])  # O_i in frame i-1

@@ -105,8 +105,9 @@ class Trace:
                         return y
                     if x == -1:
                         return -y
-                    if self._inner(y) is not None:  # (-z) k = z (-k)
-                        return self.binary("*", self._inner(y), -x)
+                    inner = self._inner(y)
+                    if inner is not None:  # (-z) k = z (-k)
+                        return self.binary("*", inner, -x)
             if minus_a is not None and minus_b is not None:
                 return self.binary("*", minus_a, minus_b)
         elif op == "+":
@@ -136,8 +137,10 @@ class Trace:
         else:
             key = (op, left, right)
         term = self._record(key, f"{left} {op} {right}", _names(a, b))
-        if op == "*" and not (isinstance(a, Term) and isinstance(b, Term)):
-            self._scaled[term.name] = (a, b) if isinstance(a, Term) else (b, a)
+        if op == "*" and isinstance(a, Term) and not isinstance(b, Term):
+            self._scaled[term.name] = (a, float(b))
+        elif op == "*" and isinstance(b, Term) and not isinstance(a, Term):
+            self._scaled[term.name] = (b, float(a))
         return term
 
     def negate(self, a: Term) -> Value:
