@@ -162,6 +162,8 @@ def run_closed_loops(
     previous = None
     for j in range(ticks):
         q_actual[:, j], qd_actual[:, j] = plant.q, plant.qd
+        if not (_sendable(plant.q) and _sendable(plant.qd)):
+            raise ApaccError(_diverged(plant, labels, j, trajectory.tick))
         segment = j // per
         setpoint = SetpointState(
             j, segment, j - segment * per, words[segment], q_d[j], qd_d[j], qdd_d[j]
@@ -254,3 +256,18 @@ def _torque(value, robot: Robot, tick: int) -> np.ndarray:
             f"controller returned {value!r} at tick {tick}; expected {robot.n} finite torques"
         )
     return tau
+
+
+def _sendable(x: np.ndarray) -> bool:
+    """Can the host send x as float32 words: finite and within float32's range?"""
+    return bool(np.all(np.abs(x) <= np.finfo(np.float32).max))
+
+
+def _diverged(plant, labels, tick: int, step: float) -> str:
+    """The error of a plant whose state no longer fits the words the host sends."""
+    runs = [label or f"controller {r + 1}" for r, label in enumerate(labels)
+            if not (_sendable(plant.q[r]) and _sendable(plant.qd[r]))]
+    return (f"closed loop: the plant's state is beyond float32 at tick {tick} (t = "
+            f"{tick * step:.3f} s) in the run of {', '.join(runs)}: the arm's integration "
+            "diverged (a stiff plant, e.g. Coulomb friction on a joint of little inertia "
+            "without its motor's armature, at this tick)")

@@ -89,3 +89,18 @@ def test_apacc_loop_runs_any_description_under_conditions(tmp_path, capsys):
 def test_apacc_loop_rejects_a_plant_of_another_size(capsys):
     assert main(["loop", "--robot", "puma560", "--plant", "panda", "--ticks", "28"]) == 1
     assert "7 joints; the model has 6" in capsys.readouterr().err
+
+
+def test_a_plant_that_diverges_is_one_clear_error(tmp_path, capsys):
+    """The PUMA's wrist with Coulomb friction and no armature is too stiff for the 1 ms
+    step: its state left float32 within a few ticks, and the loop ended in a machine
+    fault with a numpy RuntimeWarning; now it is one line naming the tick, exit 1."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        code = main(["loop", "--ticks", "56", "--plant-friction"])
+    err = capsys.readouterr().err
+    assert code == 1
+    assert "closed loop: the plant's state is beyond float32 at tick" in err
+    assert "Traceback" not in err and "fault" not in err
