@@ -17,33 +17,28 @@ Modules, one job each:
 - plot           -- desired vs actual and the errors (optional matplotlib)
 """
 
-from apacc.servo.closed_loop import (
-    LoopResult,
-    format_loop_table,
-    loop_report,
-    run_closed_loop,
-    run_closed_loops,
-)
-from apacc.servo.controllers import ComputedTorque, JointPD, SetpointState
-from apacc.servo.plant import Plant
-from apacc.servo.sincos import sincos_apac, sincos_float64
-from apacc.servo.trajectory import Trajectory, default_trajectory
-from apacc.servo.trajectory_csv import format_trajectory, read_trajectory
+import importlib
 
-__all__ = [
-    "ComputedTorque",
-    "JointPD",
-    "LoopResult",
-    "Plant",
-    "SetpointState",
-    "Trajectory",
-    "default_trajectory",
-    "format_loop_table",
-    "format_trajectory",
-    "loop_report",
-    "read_trajectory",
-    "run_closed_loop",
-    "run_closed_loops",
-    "sincos_apac",
-    "sincos_float64",
-]
+_HOME = {
+    "LoopResult": "closed_loop", "format_loop_table": "closed_loop", "loop_report": "closed_loop",
+    "run_closed_loop": "closed_loop", "run_closed_loops": "closed_loop",
+    "ComputedTorque": "controllers", "JointPD": "controllers", "SetpointState": "controllers",
+    "Plant": "plant", "sincos_apac": "sincos", "sincos_float64": "sincos",
+    "Trajectory": "trajectory", "default_trajectory": "trajectory",
+    "format_trajectory": "trajectory_csv", "read_trajectory": "trajectory_csv",
+}
+"""Where each public name lives: it is imported on first use (PEP 562), so that the
+compiler, which needs only `sincos` (apacc/ir/onchip.py), does not load the loop."""
+
+
+def __getattr__(name: str):
+    if name not in _HOME:
+        raise AttributeError(f"module 'apacc.servo' has no attribute {name!r}")
+    return getattr(importlib.import_module(f"apacc.servo.{_HOME[name]}"), name)
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_HOME))
+
+
+__all__ = sorted(_HOME)
