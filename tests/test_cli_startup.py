@@ -98,3 +98,12 @@ def test_a_compile_whose_signs_need_no_negation_imports_no_solver():
         "compile_text('input x, y\\noutput w\\na = x * y + x\\nw = a * y + x\\n')")
     assert not _loaded(modules, "ortools")
     assert not _loaded(modules, "pandas")
+
+
+def test_the_compiler_loads_neither_the_loop_nor_the_dynamics():
+    """apacc.servo and apacc.robots load their names on first use: the compiler needs only
+    servo.sincos (on-chip sin/cos) and robots.embed (a generated source's description)."""
+    modules = _modules_after("import apacc.compiler")
+    for heavy in ("apacc.servo.closed_loop", "apacc.servo.plant", "apacc.dynamics",
+                  "apacc.robots.description", "ortools"):
+        assert not _loaded(modules, heavy), heavy

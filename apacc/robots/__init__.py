@@ -5,8 +5,23 @@
 is the model apacc.dynamics computes with.
 """
 
-from apacc.robots.description import Description, Link, Payload, parse_description
-from apacc.robots.loader import builtin_names, load_description
+import importlib
 
-__all__ = ["Description", "Link", "Payload", "builtin_names", "load_description",
-           "parse_description"]
+_HOME = {"Description": "description", "Link": "description", "Payload": "description",
+         "parse_description": "description", "builtin_names": "loader",
+         "load_description": "loader"}
+"""Where each public name lives, imported on first use (PEP 562): the compiler reads only
+`embed` (a generated source's description line) and need not load the dynamics."""
+
+
+def __getattr__(name: str):
+    if name not in _HOME:
+        raise AttributeError(f"module 'apacc.robots' has no attribute {name!r}")
+    return getattr(importlib.import_module(f"apacc.robots.{_HOME[name]}"), name)
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_HOME))
+
+
+__all__ = sorted(_HOME)
