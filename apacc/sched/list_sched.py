@@ -51,7 +51,7 @@ from apacc.sched.bounds import (
     heights,
     lower_bounds,
 )
-from apacc.sched.regalloc import cycle_intervals, most_live
+from apacc.sched.regalloc import most_live
 from apacc.sched.schedule import Schedule
 
 UNITS = ("add", "mul")
@@ -103,7 +103,7 @@ def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None 
     value_budget, top = budget - len(constants), machine.registers - len(constants)
     first, *others = tie_breaks(g)
     cycle, length = shortest_run(shape, value_budget, top, bounds.value, first)
-    key = (length, most_live(cycle_intervals(g, cycle, machine)))
+    key = (length, shape.registers(cycle))
     for tie in others:  # the shortest, then the fewest registers, then the first
         if length <= bounds.value:
             break
@@ -111,7 +111,7 @@ def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None 
             run = shortest_run(shape, value_budget, top, bounds.value, tie)
         except ScheduleError:
             continue
-        run_key = (run[1], most_live(cycle_intervals(g, run[0], machine)))
+        run_key = (run[1], shape.registers(run[0]))
         if run_key < key:
             (cycle, length), key = run, run_key
     status = "optimal" if length == bounds.value else "list"
@@ -123,7 +123,9 @@ def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None 
 class _Shape:
     """What every run on one graph shares: the graph, the machine, the aim (the larger of
     the resource and critical-path bounds), each node's kind, distinct value operands,
-    readers and height, and the reference order's pressure."""
+    readers and height, the reference order's pressure, and the machine's timing per
+    node, looked up once here rather than at every query of a run: whether the node
+    writes a register (`VALUE_OPS`), its write offset and its latency (0 for an output)."""
 
     g: nx.DiGraph
     machine: Machine
@@ -134,6 +136,9 @@ class _Shape:
     height: dict[int, int]
     profile: list[int]  # `reference_profile`
     order: list[int]  # `reference_order`
+    writes: dict[int, bool]  # kind in VALUE_OPS
+    offset: dict[int, int]  # `Machine.write_offset`, for the nodes that write
+    latency: dict[int, int]  # `Machine.latency`
 
     @property
     def reference(self) -> int:
@@ -145,14 +150,28 @@ class _Shape:
         kind = {n: ir.op(g, n) for n in g.nodes if ir.op(g, n) != "const"}
         operands = {n: sorted({a for a in ir.args(g, n) if a in kind}) for n in kind}
         readers = {n: ir.users(g, n) for n in kind}
+        writes = {n: k in VALUE_OPS for n, k in kind.items()}
+        offset = {n: machine.write_offset(k) for n, k in kind.items() if writes[n]}
+        latency = {n: machine.latency(k) for n, k in kind.items()}
         return cls(g, machine, aim, kind, operands, readers, heights(g, machine),
-                   reference_profile(g), reference_order(g))
+                   reference_profile(g), reference_order(g), writes, offset, latency)
 
     @property
     def floor(self) -> int:
         """Value registers every schedule needs at least: an op's distinct value operands
         are all live when it issues."""
         return max([0] + [len(a) for a in self.operands.values()])
+
+    def registers(self, cycle: dict[int, int]) -> int:
+        """`most_live(cycle_intervals(g, cycle, machine))` for a run's cycles, from the
+        tables above."""
+        intervals = {}
+        for n, t in cycle.items():
+            if self.writes[n]:
+                start = t + self.offset[n]
+                reads = self.readers[n]
+                intervals[n] = (start, max(cycle[u] for u in reads) if reads else start + 1)
+        return most_live(intervals)
 
 
 def ladder(top_least: int, floor: int, reference: int) -> list[int]:
@@ -195,7 +214,7 @@ def shortest_run(shape: _Shape, value_budget: int, top: int, bound: int,
         except _Failed as e:
             failure, covered = failure or e.error, e.least
         else:
-            key = (run[1], most_live(cycle_intervals(shape.g, run[0], shape.machine)))
+            key = (run[1], shape.registers(run[0]))
             if key[1] <= value_budget and (best_key is None or key < best_key):
                 best, best_key = run, key
             if best_key is not None and best_key[0] <= bound:
@@ -252,22 +271,25 @@ def justified_heights(shape: _Shape, cycle: dict[int, int], length: int) -> dict
     """Heights measured on a finished schedule: length minus the latest cycle each node
     could have issued in without moving its readers."""
     height = {}
+    readers, latency = shape.readers, shape.latency
     for n, tallest in shape.height.items():
-        readers = shape.readers[n]
-        latest = (min(cycle[r] for r in readers) - shape.machine.latency(shape.kind[n])
-                  if readers else length - tallest)
+        reads = readers[n]
+        latest = min(cycle[r] for r in reads) - latency[n] if reads else length - tallest
         height[n] = length - latest
     return height
 
 
 class _ListScheduler:
-    """The state of one list-scheduling run; `schedule()` runs it."""
+    """The state of one list-scheduling run; `schedule()` runs it.
+
+    Every decision that depends on the budget raises `least_budget` as `_fits` does; where
+    a query's answer is already known (`_binding` once per cycle; the pick among ready ops
+    under a binding budget, which asks about every candidate at once) it is asked once."""
 
     def __init__(self, shape: _Shape, value_budget: int, strategy: str,
                  height: dict[int, int], tie: dict[int, int]):
-        g = shape.g
-        self.machine, self.value_budget = shape.machine, value_budget
-        self.aim, self.height, self.tie = shape.aim, height, tie
+        self.shape, self.machine, self.value_budget = shape, shape.machine, value_budget
+        self.aim, self.height = shape.aim, height
         self.always_binding = strategy == "pressure"
         self.least_budget = 0  # the least budget at which every decision so far is the same
         self.count_from_write = strategy == "height"
@@ -281,20 +303,26 @@ class _ListScheduler:
         if self.order:
             self.least_budget = value_budget  # `_inside` depends on the budget itself
         self.kind, self.operands, self.readers = shape.kind, shape.operands, shape.readers
-        self.readers_left = {n: len(self.readers[n]) for n in self.kind}
-        self.operands_left = {n: len(self.operands[n]) for n in self.kind}
+        self.writes, self.offset = shape.writes, shape.offset
+        # The order ready ops and unread inputs are served in, first first: the tallest
+        # (the longest chain to the end of the body), then the larger `tie`, then the
+        # lowest id.
+        self.rank = {n: (-h, -tie.get(n, 0), n) for n, h in height.items()}
+        self.readers_left = {n: len(r) for n, r in self.readers.items()}
+        self.operands_left = {n: len(a) for n, a in self.operands.items()}
         self.ready_at = dict.fromkeys(self.kind, 0)
         self.remaining = Counter(self.kind.values())
         self.cycle: dict[int, int] = {}
         self.ready: dict[str, list] = {"add": [], "mul": [], "output": []}
-        self.unread = [(self.rank(n), n) for n in ir.inputs(g)]
+        self.unread = [(self.rank[n], n) for n in ir.inputs(shape.g)]
         heapq.heapify(self.unread)
         self.in_flight: list[tuple[int, int]] = []  # (ready cycle, node)
         self.occupied = 0  # values whose register is claimed
         self.landings: list[int] = []  # cycles whose write claims a register (exact count)
         self.releases: list[int] = []  # cycles at which an unread value's register frees
-        self.landing: Counter[int] = Counter()  # RF writes landing per cycle
+        self.landing: dict[int, int] = {}  # RF writes landing per cycle
         self.last_landing = -1
+        self.binds: bool | None = None  # `_binding()` in the current cycle, once asked
         for n, kind in self.kind.items():
             if kind != "input" and not self.operands[n]:
                 self._make_ready(n)
@@ -304,7 +332,8 @@ class _ListScheduler:
     def schedule(self) -> tuple[dict[int, int], int]:
         """Issue every node; return (cycle of each node, body length)."""
         t, last_type1, end = 0, -1, 1
-        while len(self.cycle) < len(self.kind):
+        kind, readers, offset = self.kind, self.readers, self.offset
+        while len(self.cycle) < len(kind):
             self._advance_to(t)
             word = self.pick(t)
             if not word and self._stuck(t):
@@ -315,11 +344,10 @@ class _ListScheduler:
                     "ready operation needs one more")
             for n in word:
                 self._issue(n, t)
-                kind = self.kind[n]
-                if kind in UNITS:
+                if kind[n] in UNITS:
                     last_type1 = t
-                    if not self.readers[n]:
-                        end = max(end, t + self.machine.write_offset(kind) + 1)
+                    if not readers[n]:
+                        end = max(end, t + offset[n] + 1)
             if not self._fits(self.occupied):
                 raise ScheduleError(f"register budget cannot be met: at cycle {t + 1}, "
                                     f"{self.occupied} live values need the "
@@ -334,11 +362,14 @@ class _ListScheduler:
         most urgent op when it is urgent, else keep both units busy, else read an input
         rather than run a lone op, else run a balanced lone op rather than only write.
         (The "pressure" strategy reads inputs only when no add or multiply can issue.)"""
+        self.binds = None
         type1, type2 = self._type1_word(t), self._type2_word(t)
         if not type1 or not type2:
             return type1 or type2
-        if self._binding() and self._net(type1) != self._net(type2):
-            return min(type1, type2, key=self._net)
+        if self._binding():
+            net1, net2 = self._net(type1), self._net(type2)
+            if net1 != net2:
+                return type1 if net1 < net2 else type2
         if self.lazy_reads:
             return type1
         slack1, slack2 = self._slack(type1, t), self._slack(type2, t)
@@ -351,18 +382,19 @@ class _ListScheduler:
         return type1 if self._balanced(type1) else type2
 
     def _can_issue(self, n: int, word: list[int], t: int) -> bool:
-        """Could n issue at t beside `word`: operands ready, a bus slot, registers?"""
-        kind = self.kind[n]
-        if kind != "input" and (self.operands_left[n] or self.ready_at[n] > t):
-            return False
-        if kind in VALUE_OPS:
-            lands = t + self.machine.write_offset(kind)
-            writes = self.landing[lands] + sum(
-                1 for m in word if self.kind[m] in VALUE_OPS
-                and t + self.machine.write_offset(self.kind[m]) == lands)
-            if writes >= self.machine.rf_writes_per_cycle:
-                return False
-        return self._fits(self.occupied + self._net([*word, n]))
+        """Could n, a ready op or an unread input (its operands are readable at t), issue
+        at t beside `word`: a bus slot, registers?"""
+        return self._bus_free(n, word, t) and self._fits(self.occupied + self._net([*word, n]))
+
+    def _bus_free(self, n: int, word: list[int], t: int) -> bool:
+        """Is there an RF write slot left where n's write lands, beside `word`'s?"""
+        if not self.writes[n]:
+            return True
+        lands = t + self.offset[n]
+        writes = self.landing.get(lands, 0)
+        for m in word:
+            writes += self.writes[m] and t + self.offset[m] == lands
+        return writes < self.machine.rf_writes_per_cycle
 
     # ---------------------------------------------------------------- candidate words
 
@@ -385,40 +417,53 @@ class _ListScheduler:
         return word
 
     def _best_ready(self, kind: str, word: list[int], t: int) -> int | None:
-        """The most urgent ready op of `kind` that can issue beside `word`."""
+        """The most urgent ready op of `kind` that can issue beside `word` (a type-1 word
+        holding at most the add); when the budget binds, the one freeing the most
+        registers, then the most urgent.  Under a binding budget every candidate's
+        registers are asked about (`_fits`), the top one's among them."""
         heap = self.ready[kind]
         top = self._top(heap)
-        if top is None or not self._can_issue(top, word, t) and not self._binding():
+        if top is None:
             return None
         if not self._binding():
-            return top
-        if len(heap) > 2 * (len(self.kind) - len(self.cycle)):
-            heap[:] = [entry for entry in heap if entry[1] not in self.cycle]
+            return top if self._can_issue(top, word, t) else None
+        cycle = self.cycle
+        if len(heap) > 2 * (len(self.kind) - len(cycle)):
+            heap[:] = [entry for entry in heap if entry[1] not in cycle]
             heapq.heapify(heap)
         claimed = self.occupied + self._net(word)
-        beside: dict[int, int] = {}
-        for m in word:
-            for a in self.operands[m]:
-                beside[a] = beside.get(a, 0) + 1
-        best, best_key = None, None
-        for _, n in heap:
-            if n in self.cycle or not self._inside(n):
+        room = self.value_budget - claimed  # the largest net that fits
+        beside = self.operands[word[0]] if word else ()
+        left, operands, window = self.readers_left, self.operands, bool(self.order)
+        best, best_net, best_entry, most = None, 0, None, None
+        for entry in heap:
+            n = entry[1]
+            if n in cycle or window and not self._inside(n):
                 continue
-            net = 1 - sum(1 for a in self.operands[n]
-                          if self.readers_left[a] == 1 + beside.get(a, 0))
-            key = (net, *self.rank(n))
-            if self._fits(claimed + net) and (best_key is None or key < best_key):
-                best, best_key = n, key
-        return best if best is not None and self._can_issue(best, word, t) else None
+            net = 1  # one register claimed, minus the operands it reads last
+            for a in operands[n]:
+                if left[a] == (2 if a in beside else 1):
+                    net -= 1
+            if net > room:
+                continue
+            if most is None or net > most:
+                most = net
+            if best is None or net < best_net or net == best_net and entry < best_entry:
+                best, best_net, best_entry = n, net, entry
+        if best is None:
+            return None
+        self._fits(claimed + most)
+        return best if self._bus_free(best, word, t) else None
 
     def _top(self, heap: list) -> int | None:
         """The heap's first unissued node (the first inside the window, if there is one)."""
-        while heap and heap[0][1] in self.cycle:
+        cycle = self.cycle
+        while heap and heap[0][1] in cycle:
             heapq.heappop(heap)
         if not self.order or not heap:
             return heap[0][1] if heap else None
         inside = [entry for entry in heap
-                  if entry[1] not in self.cycle and self._inside(entry[1])]
+                  if entry[1] not in cycle and self._inside(entry[1])]
         return min(inside)[1] if inside else None
 
     def _inside(self, n: int) -> bool:
@@ -443,12 +488,6 @@ class _ListScheduler:
 
     # ---------------------------------------------------------------- measures
 
-    def rank(self, n: int) -> tuple[int, int, int]:
-        """The order ready ops and unread inputs are served in, first first: the tallest
-        (the longest chain to the end of the body), then the larger `tie`, then the
-        lowest id."""
-        return (-self.height[n], -self.tie.get(n, 0), n)
-
     def _free(self) -> int:
         return self.value_budget - self.occupied
 
@@ -458,24 +497,41 @@ class _ListScheduler:
         budget from `least_budget` up to its own."""
         if registers > self.value_budget:
             return False
-        self.least_budget = max(self.least_budget, registers)
+        if registers > self.least_budget:
+            self.least_budget = registers
         return True
 
     def _binding(self) -> bool:
         """Does the budget bind: fewer registers free than one type-1 word can claim
-        (always, for the "pressure" strategy)?"""
-        return self.always_binding or not self._fits(
-            self.occupied + len(self.landings) + PRESSURE_MARGIN)
+        (always, for the "pressure" strategy)?  Asked once per cycle: nothing a pick
+        looks at changes the registers claimed."""
+        if self.always_binding:
+            return True
+        if self.binds is None:
+            self.binds = not self._fits(self.occupied + len(self.landings) + PRESSURE_MARGIN)
+        return self.binds
 
     def _net(self, word: list[int]) -> int:
-        """Registers claimed minus registers freed if `word` issued now."""
-        reads: dict[int, int] = {}
-        claimed = 0
-        for n in word:
-            claimed += self.kind[n] in VALUE_OPS
-            for a in self.operands[n]:
-                reads[a] = reads.get(a, 0) + 1
-        return claimed - sum(1 for a, k in reads.items() if self.readers_left[a] == k)
+        """Registers claimed minus registers freed if `word` (a word: at most two nodes)
+        issued now; an operand frees its register when every reader it has left is in
+        the word."""
+        left, operands, writes = self.readers_left, self.operands, self.writes
+        if not word:
+            return 0
+        if len(word) == 1:
+            n = word[0]
+            net = int(writes[n])
+            for a in operands[n]:
+                net -= left[a] == 1
+            return net
+        m, n = word
+        net = writes[m] + writes[n]
+        first, second = operands[m], operands[n]
+        for a in first:
+            net -= left[a] == (2 if a in second else 1)
+        for a in second:
+            net -= left[a] == 1 and a not in first
+        return net
 
     def _slack(self, word: list[int], t: int) -> int:
         return self.aim - t - max(self.height[n] for n in word)
@@ -493,18 +549,19 @@ class _ListScheduler:
     # ---------------------------------------------------------------- state changes
 
     def _advance_to(self, t: int) -> None:
-        while self.in_flight and self.in_flight[0][0] <= t:
-            self._make_ready(heapq.heappop(self.in_flight)[1])
-        while self.landings and self.landings[0] <= t:
-            heapq.heappop(self.landings)
+        in_flight, landings, releases = self.in_flight, self.landings, self.releases
+        while in_flight and in_flight[0][0] <= t:
+            self._make_ready(heapq.heappop(in_flight)[1])
+        while landings and landings[0] <= t:
+            heapq.heappop(landings)
             self.occupied += 1
-        while self.releases and self.releases[0] <= t:
-            heapq.heappop(self.releases)
+        while releases and releases[0] <= t:
+            heapq.heappop(releases)
             self.occupied -= 1
 
     def _make_ready(self, n: int) -> None:
         kind = self.kind[n]
-        key = (self.ready_at[n], n) if kind == "output" else self.rank(n)
+        key = (self.ready_at[n], n) if kind == "output" else self.rank[n]
         heapq.heappush(self.ready[kind], (key, n))
 
     def _issue(self, n: int, t: int) -> None:
@@ -515,27 +572,31 @@ class _ListScheduler:
             self.furthest = max(self.furthest, self.position[n])
             while self.head < len(self.order) and self.order[self.head] in self.cycle:
                 self.head += 1
+        left = self.readers_left
         for a in self.operands[n]:
-            self.readers_left[a] -= 1
-            if self.readers_left[a] == 0:
+            left[a] -= 1
+            if not left[a]:
                 self.occupied -= 1
-        if kind not in VALUE_OPS:
+        if not self.writes[n]:
             return
-        writes_at = t + self.machine.write_offset(kind)
+        writes_at = t + self.offset[n]
         if self.count_from_write:
             heapq.heappush(self.landings, writes_at)
         else:
             self.occupied += 1
-        self.landing[writes_at] += 1
+        self.landing[writes_at] = self.landing.get(writes_at, 0) + 1
         self.last_landing = max(self.last_landing, writes_at)
-        if not self.readers[n]:
+        readers = self.readers[n]
+        if not readers:
             heapq.heappush(self.releases, writes_at + 1)
-        available = t + self.machine.latency(kind)
-        for u in self.readers[n]:
-            self.operands_left[u] -= 1
-            self.ready_at[u] = max(self.ready_at[u], available)
-            if self.operands_left[u] == 0:
-                heapq.heappush(self.in_flight, (self.ready_at[u], u))
+        available = t + self.shape.latency[n]
+        operands_left, ready_at = self.operands_left, self.ready_at
+        for u in readers:
+            operands_left[u] -= 1
+            if ready_at[u] < available:
+                ready_at[u] = available
+            if not operands_left[u]:
+                heapq.heappush(self.in_flight, (ready_at[u], u))
 
 
 def tie_breaks(g: nx.DiGraph) -> tuple[dict[int, int], ...]:
