@@ -51,8 +51,10 @@ from apacc.sched.bounds import (
     heights,
     lower_bounds,
 )
-from apacc.sched.regalloc import most_live
 from apacc.sched.schedule import Schedule
+
+SNAPSHOT_EVERY = 16
+"""A run kept for forking (`_run`) records its state every this many cycles."""
 
 UNITS = ("add", "mul")
 """The ops of a type-1 word: one on the AU, one on the MU."""
@@ -164,14 +166,21 @@ class _Shape:
 
     def registers(self, cycle: dict[int, int]) -> int:
         """`most_live(cycle_intervals(g, cycle, machine))` for a run's cycles, from the
-        tables above."""
-        intervals = {}
-        for n, t in cycle.items():
+        tables above: the peak is reached once a cycle's starts are in, so it is the
+        largest count of starts less ends up to some cycle."""
+        change: dict[int, int] = {}  # values live from the end of a cycle on, less those
+        for n, t in cycle.items():  # that end there: ends free before starts claim
             if self.writes[n]:
                 start = t + self.offset[n]
                 reads = self.readers[n]
-                intervals[n] = (start, max(cycle[u] for u in reads) if reads else start + 1)
-        return most_live(intervals)
+                stop = max([cycle[u] for u in reads]) if reads else start + 1
+                change[start] = change.get(start, 0) + 1
+                change[stop] = change.get(stop, 0) - 1
+        live = peak = 0
+        for c in sorted(change):
+            live += change[c]
+            peak = max(peak, live)
+        return peak
 
 
 def ladder(top_least: int, floor: int, reference: int) -> list[int]:
@@ -204,13 +213,14 @@ def shortest_run(shape: _Shape, value_budget: int, top: int, bound: int,
     best_key = None  # (length, registers) of `best`
     failure: ScheduleError | None = None
     covered = None  # the least budget the last run stands for
+    forks: dict = {}  # `_run`
     steps = [top]
     while steps:
         budget = steps.pop(0)
         if covered is not None and budget >= covered:
             continue
         try:
-            run, covered = _best_run(shape, budget, bound, tie)
+            run, covered = _best_run(shape, budget, bound, tie, forks)
         except _Failed as e:
             failure, covered = failure or e.error, e.least
         else:
@@ -236,35 +246,61 @@ class _Failed(Exception):
         self.error, self.least = error, least
 
 
-def _best_run(shape: _Shape, budget: int, bound: int, tie: dict[int, int]
-              ) -> tuple[tuple[dict[int, int], int], int]:
+def _best_run(shape: _Shape, budget: int, bound: int, tie: dict[int, int],
+              forks: dict | None = None) -> tuple[tuple[dict[int, int], int], int]:
     """((cycles, length), least budget making the same decisions) at value budget
     `budget`: the shorter of the height run and the justified run (not needed when the
     first meets `bound`) of the first strategy that meets the budget, equally tall ops
-    ranked by `tie`; `_Failed` when none does."""
+    ranked by `tie`; `_Failed` when none does.  `forks` as in `_run`."""
     failure = None
     least = 0
     for strategy in STRATEGIES:
-        run = _ListScheduler(shape, budget, strategy, shape.height, tie)
         try:
-            first = run.schedule()
-        except ScheduleError as e:
-            failure = e
+            first, first_least = _run(shape, budget, strategy, shape.height, tie, forks)
+        except _Failed as e:
+            failure, least = e.error, max(least, e.least)
             continue
-        finally:
-            least = max(least, run.least_budget)
+        least = max(least, first_least)
         if first[1] <= bound:
             return first, least
-        again_run = _ListScheduler(shape, budget, strategy,
-                                   justified_heights(shape, *first), tie)
         try:
-            again = again_run.schedule()
-        except ScheduleError:
-            return first, max(least, again_run.least_budget)
-        least = max(least, again_run.least_budget)
+            again, again_least = _run(shape, budget, strategy,
+                                      justified_heights(shape, *first), tie, forks)
+        except _Failed as e:
+            return first, max(least, e.least)
+        least = max(least, again_least)
         return (again if again[1] < first[1] else first), least
     assert failure is not None
     raise _Failed(failure, least)
+
+
+def _run(shape: _Shape, budget: int, strategy: str, height: dict[int, int],
+         tie: dict[int, int], forks: dict | None) -> tuple[tuple[dict[int, int], int], int]:
+    """((cycles, length), least budget) of one `_ListScheduler` run; `_Failed` when it
+    fails.
+
+    `forks` (one per tie: `shortest_run`'s runs descend in budget) keeps the last run of
+    each strategy, by height and by justified height.  A run makes the same decisions at
+    every budget from its least budget so far up to its own (`_ListScheduler._fits`), so
+    a run at a lower budget with the same heights is that run up to its last snapshot
+    whose least budget fits, and is resumed from there; when the whole run fits, its
+    result is the answer.  ("window" depends on the budget itself: never forked.)"""
+    run = _ListScheduler(shape, budget, strategy, height, tie)
+    if forks is not None and not run.order:
+        key = (strategy, height is shape.height)
+        source = forks.get(key)
+        if (source is not None and budget <= source.value_budget
+                and source.height == height):
+            if source.result is not None and source.least_budget <= budget:
+                return source.result, source.least_budget
+            run.resume(source)
+        else:
+            run.snapshots = []
+        forks[key] = run
+    try:
+        return run.schedule(), run.least_budget
+    except ScheduleError as e:
+        raise _Failed(e, run.least_budget) from None
 
 
 def justified_heights(shape: _Shape, cycle: dict[int, int], length: int) -> dict[int, int]:
@@ -323,6 +359,9 @@ class _ListScheduler:
         self.landing: dict[int, int] = {}  # RF writes landing per cycle
         self.last_landing = -1
         self.binds: bool | None = None  # `_binding()` in the current cycle, once asked
+        self.clock = (0, -1, 1)  # `schedule`'s cycle, last type-1 word and end, at start
+        self.snapshots: list[tuple] | None = None  # `_snapshot`s, when kept (`_run`)
+        self.result: tuple[dict[int, int], int] | None = None  # `schedule`'s, once done
         for n, kind in self.kind.items():
             if kind != "input" and not self.operands[n]:
                 self._make_ready(n)
@@ -331,9 +370,12 @@ class _ListScheduler:
 
     def schedule(self) -> tuple[dict[int, int], int]:
         """Issue every node; return (cycle of each node, body length)."""
-        t, last_type1, end = 0, -1, 1
-        kind, readers, offset = self.kind, self.readers, self.offset
+        t, last_type1, end = self.clock
+        kind, readers, offset, snapshots = self.kind, self.readers, self.offset, self.snapshots
         while len(self.cycle) < len(kind):
+            if snapshots is not None and not t % SNAPSHOT_EVERY and (
+                    not snapshots or snapshots[-1][0] < t):
+                snapshots.append(self._snapshot(t, last_type1, end))
             self._advance_to(t)
             word = self.pick(t)
             if not word and self._stuck(t):
@@ -355,14 +397,43 @@ class _ListScheduler:
             if word:
                 end = max(end, t + 1)
             t += 1
-        return self.cycle, max(end, last_type1 + 2)
+        self.result = self.cycle, max(end, last_type1 + 2)
+        return self.result
+
+    def _snapshot(self, t: int, last_type1: int, end: int) -> tuple:
+        """The run's state at the start of cycle t (before `_advance_to`), for `resume`."""
+        return (t, self.least_budget, (t, last_type1, end), self.occupied, self.last_landing,
+                *(dict(d) for d in (self.cycle, self.readers_left, self.operands_left,
+                                    self.ready_at, self.remaining, self.landing)),
+                *(list(h) for h in (self.ready["add"], self.ready["mul"],
+                                    self.ready["output"], self.unread, self.in_flight,
+                                    self.landings, self.releases)))
+
+    def resume(self, source: _ListScheduler) -> None:
+        """Start from the last snapshot of `source`, a run with the same heights and tie at
+        a budget at least this one's, whose least budget fits this one's: up to there
+        `source` made every decision as this run would (`_fits`).  Its snapshots up to
+        there are this run's too."""
+        kept = source.snapshots or []
+        i = max(j for j, snap in enumerate(kept) if snap[1] <= self.value_budget)
+        (_, self.least_budget, self.clock, self.occupied, self.last_landing, cycle, readers_left,
+         operands_left, ready_at, remaining, landing, *heaps) = kept[i]
+        self.cycle, self.readers_left, self.operands_left = (
+            dict(cycle), dict(readers_left), dict(operands_left))
+        self.ready_at, self.remaining, self.landing = (
+            dict(ready_at), Counter(remaining), dict(landing))
+        adds, muls, outputs, unread, in_flight, landings, releases = (list(h) for h in heaps)
+        self.ready = {"add": adds, "mul": muls, "output": outputs}
+        self.unread, self.in_flight, self.landings, self.releases = (
+            unread, in_flight, landings, releases)
+        self.snapshots = kept[:i + 1]
 
     def pick(self, t: int) -> list[int]:
         """The word for cycle t: free registers when the budget binds, else serve the
         most urgent op when it is urgent, else keep both units busy, else read an input
         rather than run a lone op, else run a balanced lone op rather than only write.
         (The "pressure" strategy reads inputs only when no add or multiply can issue.)"""
-        self.binds = None
+        self.binds = True if self.always_binding else None
         type1, type2 = self._type1_word(t), self._type2_word(t)
         if not type1 or not type2:
             return type1 or type2
@@ -408,10 +479,9 @@ class _ListScheduler:
 
     def _type2_word(self, t: int) -> list[int]:
         word = []
-        output = self._top(self.ready["output"])
+        output, unread = self._top(self.ready["output"]), self._top(self.unread)
         if output is not None:
             word.append(output)
-        unread = self._top(self.unread)
         if unread is not None and self._can_issue(unread, word, t):
             word.append(unread)
         return word
@@ -421,13 +491,16 @@ class _ListScheduler:
         holding at most the add); when the budget binds, the one freeing the most
         registers, then the most urgent.  Under a binding budget every candidate's
         registers are asked about (`_fits`), the top one's among them."""
-        heap = self.ready[kind]
-        top = self._top(heap)
+        heap, cycle = self.ready[kind], self.cycle
+        while heap and heap[0][1] in cycle:
+            heapq.heappop(heap)
+        if not heap:
+            return None
+        top = self._top(heap) if self.order else heap[0][1]
         if top is None:
             return None
-        if not self._binding():
+        if not (self._binding() if self.binds is None else self.binds):
             return top if self._can_issue(top, word, t) else None
-        cycle = self.cycle
         if len(heap) > 2 * (len(self.kind) - len(cycle)):
             heap[:] = [entry for entry in heap if entry[1] not in cycle]
             heapq.heapify(heap)
@@ -460,8 +533,10 @@ class _ListScheduler:
         cycle = self.cycle
         while heap and heap[0][1] in cycle:
             heapq.heappop(heap)
-        if not self.order or not heap:
-            return heap[0][1] if heap else None
+        if not heap:
+            return None
+        if not self.order:
+            return heap[0][1]
         inside = [entry for entry in heap
                   if entry[1] not in cycle and self._inside(entry[1])]
         return min(inside)[1] if inside else None
@@ -505,8 +580,6 @@ class _ListScheduler:
         """Does the budget bind: fewer registers free than one type-1 word can claim
         (always, for the "pressure" strategy)?  Asked once per cycle: nothing a pick
         looks at changes the registers claimed."""
-        if self.always_binding:
-            return True
         if self.binds is None:
             self.binds = not self._fits(self.occupied + len(self.landings) + PRESSURE_MARGIN)
         return self.binds
@@ -534,7 +607,7 @@ class _ListScheduler:
         return net
 
     def _slack(self, word: list[int], t: int) -> int:
-        return self.aim - t - max(self.height[n] for n in word)
+        return self.aim - t - max([self.height[n] for n in word])
 
     def _balanced(self, word: list[int]) -> bool:
         """Does `word` shrink the larger of the remaining add and multiply counts?"""
