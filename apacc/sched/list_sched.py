@@ -40,6 +40,7 @@ from __future__ import annotations
 import heapq
 from collections import Counter
 from dataclasses import dataclass
+from functools import cached_property
 
 import networkx as nx
 
@@ -157,6 +158,14 @@ class _Shape:
         latency = {n: machine.latency(k) for n, k in kind.items()}
         return cls(g, machine, aim, kind, operands, readers, heights(g, machine),
                    reference_profile(g), reference_order(g), writes, offset, latency)
+
+    @cached_property
+    def start(self) -> tuple[dict[int, int], dict[int, int], list[int], list[int]]:
+        """What every run starts from: readers and operands left per node, the inputs,
+        and the nodes ready at once (no value operands, not inputs)."""
+        return ({n: len(r) for n, r in self.readers.items()},
+                {n: len(a) for n, a in self.operands.items()}, ir.inputs(self.g),
+                [n for n, k in self.kind.items() if k != "input" and not self.operands[n]])
 
     @property
     def floor(self) -> int:
@@ -280,23 +289,30 @@ def _run(shape: _Shape, budget: int, strategy: str, height: dict[int, int],
     fails.
 
     `forks` (one per tie: `shortest_run`'s runs descend in budget) keeps the last run of
-    each strategy, by height and by justified height.  A run makes the same decisions at
-    every budget from its least budget so far up to its own (`_ListScheduler._fits`), so
-    a run at a lower budget with the same heights is that run up to its last snapshot
-    whose least budget fits, and is resumed from there; when the whole run fits, its
-    result is the answer.  ("window" depends on the budget itself: never forked.)"""
-    run = _ListScheduler(shape, budget, strategy, height, tie)
-    if forks is not None and not run.order:
+    each strategy, by height and by justified height, and the ranks by height.  A run
+    makes the same decisions at every budget from its least budget so far up to its own
+    (`_ListScheduler._fits`), so a run at a lower budget with the same heights is that
+    run up to its last snapshot whose least budget fits, and is resumed from there; when
+    the whole run fits, its result is the answer.  ("window" depends on the budget
+    itself: never forked.)"""
+    if forks is None or strategy == "window":
+        run = _ListScheduler(shape, budget, strategy, height, tie)
+    else:
         key = (strategy, height is shape.height)
         source = forks.get(key)
         if (source is not None and budget <= source.value_budget
                 and source.height == height):
             if source.result is not None and source.least_budget <= budget:
                 return source.result, source.least_budget
+            run = _ListScheduler(shape, budget, strategy, height, tie, source.rank)
             run.resume(source)
         else:
+            run = _ListScheduler(shape, budget, strategy, height, tie,
+                                 forks.get("rank") if height is shape.height else None)
             run.snapshots = []
         forks[key] = run
+        if height is shape.height:
+            forks["rank"] = run.rank
     try:
         return run.schedule(), run.least_budget
     except ScheduleError as e:
@@ -315,15 +331,23 @@ def justified_heights(shape: _Shape, cycle: dict[int, int], length: int) -> dict
     return height
 
 
+def ranks(height: dict[int, int], tie: dict[int, int]) -> dict[int, tuple[int, int, int]]:
+    """The order ready ops and unread inputs are served in, first first: the tallest (the
+    longest chain to the end of the body), then the larger `tie`, then the lowest id."""
+    return {n: (-h, -tie.get(n, 0), n) for n, h in height.items()}
+
+
 class _ListScheduler:
-    """The state of one list-scheduling run; `schedule()` runs it.
+    """The state of one list-scheduling run; `schedule()` runs it (`rank`: `ranks(height,
+    tie)`, when known).
 
     Every decision that depends on the budget raises `least_budget` as `_fits` does; where
     a query's answer is already known (`_binding` once per cycle; the pick among ready ops
     under a binding budget, which asks about every candidate at once) it is asked once."""
 
     def __init__(self, shape: _Shape, value_budget: int, strategy: str,
-                 height: dict[int, int], tie: dict[int, int]):
+                 height: dict[int, int], tie: dict[int, int],
+                 rank: dict[int, tuple[int, int, int]] | None = None):
         self.shape, self.machine, self.value_budget = shape, shape.machine, value_budget
         self.aim, self.height = shape.aim, height
         self.always_binding = strategy == "pressure"
@@ -340,17 +364,16 @@ class _ListScheduler:
             self.least_budget = value_budget  # `_inside` depends on the budget itself
         self.kind, self.operands, self.readers = shape.kind, shape.operands, shape.readers
         self.writes, self.offset = shape.writes, shape.offset
-        # The order ready ops and unread inputs are served in, first first: the tallest
-        # (the longest chain to the end of the body), then the larger `tie`, then the
-        # lowest id.
-        self.rank = {n: (-h, -tie.get(n, 0), n) for n, h in height.items()}
-        self.readers_left = {n: len(r) for n, r in self.readers.items()}
-        self.operands_left = {n: len(a) for n, a in self.operands.items()}
+        self.rf_writes = shape.machine.rf_writes_per_cycle
+        self.rank = rank if rank is not None else ranks(height, tie)
+        readers_left, operands_left, inputs, sources = shape.start
+        self.readers_left, self.operands_left = dict(readers_left), dict(operands_left)
         self.ready_at = dict.fromkeys(self.kind, 0)
+        self.latency = shape.latency
         self.remaining = Counter(self.kind.values())
         self.cycle: dict[int, int] = {}
         self.ready: dict[str, list] = {"add": [], "mul": [], "output": []}
-        self.unread = [(self.rank[n], n) for n in ir.inputs(shape.g)]
+        self.unread = [(self.rank[n], n) for n in inputs]
         heapq.heapify(self.unread)
         self.in_flight: list[tuple[int, int]] = []  # (ready cycle, node)
         self.occupied = 0  # values whose register is claimed
@@ -362,9 +385,8 @@ class _ListScheduler:
         self.clock = (0, -1, 1)  # `schedule`'s cycle, last type-1 word and end, at start
         self.snapshots: list[tuple] | None = None  # `_snapshot`s, when kept (`_run`)
         self.result: tuple[dict[int, int], int] | None = None  # `schedule`'s, once done
-        for n, kind in self.kind.items():
-            if kind != "input" and not self.operands[n]:
-                self._make_ready(n)
+        for n in sources:
+            self._make_ready(n)
 
     # ---------------------------------------------------------------- the main loop
 
@@ -455,7 +477,14 @@ class _ListScheduler:
     def _can_issue(self, n: int, word: list[int], t: int) -> bool:
         """Could n, a ready op or an unread input (its operands are readable at t), issue
         at t beside `word`: a bus slot, registers?"""
-        return self._bus_free(n, word, t) and self._fits(self.occupied + self._net([*word, n]))
+        if not self._bus_free(n, word, t):
+            return False
+        registers = self.occupied + self._net([*word, n])
+        if registers > self.value_budget:  # `_fits`, written out
+            return False
+        if registers > self.least_budget:
+            self.least_budget = registers
+        return True
 
     def _bus_free(self, n: int, word: list[int], t: int) -> bool:
         """Is there an RF write slot left where n's write lands, beside `word`'s?"""
@@ -465,7 +494,7 @@ class _ListScheduler:
         writes = self.landing.get(lands, 0)
         for m in word:
             writes += self.writes[m] and t + self.offset[m] == lands
-        return writes < self.machine.rf_writes_per_cycle
+        return writes < self.rf_writes
 
     # ---------------------------------------------------------------- candidate words
 
@@ -488,9 +517,7 @@ class _ListScheduler:
 
     def _best_ready(self, kind: str, word: list[int], t: int) -> int | None:
         """The most urgent ready op of `kind` that can issue beside `word` (a type-1 word
-        holding at most the add); when the budget binds, the one freeing the most
-        registers, then the most urgent.  Under a binding budget every candidate's
-        registers are asked about (`_fits`), the top one's among them."""
+        holding at most the add); when the budget binds, `_freeing_most`."""
         heap, cycle = self.ready[kind], self.cycle
         while heap and heap[0][1] in cycle:
             heapq.heappop(heap)
@@ -500,7 +527,36 @@ class _ListScheduler:
         if top is None:
             return None
         if not (self._binding() if self.binds is None else self.binds):
-            return top if self._can_issue(top, word, t) else None
+            # `_can_issue(top, word, t)`, written out: the common case
+            offset, left, operands = self.offset, self.readers_left, self.operands
+            lands = t + offset[top]
+            writes = self.landing.get(lands, 0)
+            registers = self.occupied + 1
+            mine = operands[top]
+            if word:  # the add beside this multiply
+                m = word[0]
+                writes += t + offset[m] == lands
+                registers += 1
+                for a in operands[m]:
+                    registers -= left[a] == (2 if a in mine else 1)
+                for a in mine:
+                    registers -= left[a] == 1 and a not in operands[m]
+            else:
+                for a in mine:
+                    registers -= left[a] == 1
+            if writes >= self.rf_writes or registers > self.value_budget:
+                return None
+            if registers > self.least_budget:
+                self.least_budget = registers
+            return top
+        return self._freeing_most(heap, word, t)
+
+    def _freeing_most(self, heap: list, word: list[int], t: int) -> int | None:
+        """`_best_ready` when the budget binds: of the ready ops in `heap` whose registers
+        fit beside `word`, the one freeing the most, then the most urgent, if its write
+        finds a bus slot.  Every candidate's registers are asked about (`_fits`): only
+        the largest count that fits can raise `least_budget`."""
+        cycle = self.cycle
         if len(heap) > 2 * (len(self.kind) - len(cycle)):
             heap[:] = [entry for entry in heap if entry[1] not in cycle]
             heapq.heapify(heap)
@@ -658,11 +714,12 @@ class _ListScheduler:
         else:
             self.occupied += 1
         self.landing[writes_at] = self.landing.get(writes_at, 0) + 1
-        self.last_landing = max(self.last_landing, writes_at)
+        if writes_at > self.last_landing:
+            self.last_landing = writes_at
         readers = self.readers[n]
         if not readers:
             heapq.heappush(self.releases, writes_at + 1)
-        available = t + self.shape.latency[n]
+        available = t + self.latency[n]
         operands_left, ready_at = self.operands_left, self.ready_at
         for u in readers:
             operands_left[u] -= 1
