@@ -1,13 +1,21 @@
 """Scheduler benchmark: bounds, list and CP-SAT lengths, gaps, times and registers
 (docs/scheduling.md, "Measurements").
 
-    /work/venv/bin/python bench/sched_bench.py [--time-limit SEC] [--no-cpsat] [--json FILE]
+    python bench/sched_bench.py [--time-limit SEC] [--no-cpsat] [--json FILE]
+    python bench/sched_bench.py --programs [--against REV] [--only TEXT] [--repeat N]
 
 Graphs: seeded random dataflow DAGs of several sizes (the generator of tests/sched) and,
 when the frontend and passes are there, the N-E example (examples/ne_dynamics.apl after
 the default pass pipeline).  Times are wall-clock seconds on this machine; the gap is
 (length - lower bound) / lower bound.  CP-SAT runs only where the op count is at most
 --cpsat-max-ops.
+
+`--programs`: the list scheduler's own time per program (the examples, `--no-fold`,
+examples/capacity/ and `apacc gen` of each built-in robot): every block graph the compiler
+hands `list_schedule`, timed alone (CPU seconds, the best of --repeat).  With
+`--against REV`, apacc/sched/list_sched.py of that git revision runs on the same graphs
+beside it: its time, the speed-up, and whether both give the same schedule (length and
+every cycle) and the same error, call by call.
 """
 
 from __future__ import annotations
@@ -95,14 +103,143 @@ def table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def program_sources() -> list[tuple[str, str, dict]]:
+    """(name, source text, compiler options) of every program `--programs` times."""
+    from apacc.gen import GenOptions, generate
+    from apacc.robots import builtin_names, load_description
+
+    examples = ROOT / "examples"
+    found = [(name, (examples / f"{name}.apl").read_text(), {})
+             for name in ("ne_dynamics", "ne_torques", "ne_servo", "ne_servo_min")]
+    found.append(("ne_dynamics --no-fold", found[0][1], {"fold": False}))
+    found += [(f"capacity/{path.stem}", path.read_text(), {})
+              for path in sorted((examples / "capacity").glob("*.apl"))]
+    found += [(f"gen {robot}", generate(load_description(robot), GenOptions()), {})
+              for robot in builtin_names()]
+    return found
+
+
+def block_graphs(text: str, name: str, options: dict) -> list[tuple]:
+    """(graph, machine, registers) of each `list_schedule` call compiling `text` makes,
+    the failing ones too (a program that does not fit the PM still schedules)."""
+    from unittest import mock
+
+    import apacc.sched.program as program
+    from apacc.compiler import Options, compile_text
+    from apacc.errors import ApaccError
+
+    calls, real = [], program.list_schedule
+
+    def spy(g, machine, registers=None):
+        calls.append((g.copy(), machine, registers))
+        return real(g, machine, registers)
+
+    with mock.patch.object(program, "list_schedule", spy):
+        try:
+            compile_text(text, name, Options(**options))
+        except ApaccError:
+            pass
+    return calls
+
+
+def revision_module(rev: str):
+    """apacc/sched/list_sched.py as of git revision `rev`, loaded as its own module."""
+    import subprocess
+    import types
+
+    source = subprocess.run(["git", "-C", str(ROOT), "show", f"{rev}:apacc/sched/list_sched.py"],
+                            capture_output=True, text=True, check=True).stdout
+    module = types.ModuleType(f"list_sched_at_{rev}")
+    sys.modules[module.__name__] = module  # dataclasses look their module up
+    exec(compile(source, f"{rev}:apacc/sched/list_sched.py", "exec"), module.__dict__)
+    return module
+
+
+def timed(module, calls: list[tuple], repeat: int) -> tuple[float, list]:
+    """(best CPU seconds over `repeat` rounds of every call, each call's outcome)."""
+    from apacc.errors import ScheduleError
+
+    best, outcomes = float("inf"), []
+    for _ in range(repeat):
+        outcomes, began = [], time.process_time()
+        for g, machine, registers in calls:
+            try:
+                s = module.list_schedule(g, machine, registers)
+                outcomes.append((s.length, sorted(s.cycle.items())))
+            except ScheduleError as e:
+                outcomes.append(e.message)
+        best = min(best, time.process_time() - began)
+    return best, outcomes
+
+
+def program_rows(only: str, against: str | None, repeat: int) -> list[dict]:
+    import apacc.sched.list_sched as current
+
+    before = revision_module(against) if against else None
+    rows = []
+    for name, text, options in program_sources():
+        if only not in name:
+            continue
+        calls = block_graphs(text, name, options)
+        after_s, outcome = timed(current, calls, repeat)
+        ops = sum(ir.op(g, n) in ("add", "mul") for g, _, _ in calls for n in g.nodes)
+        row = {"program": name, "blocks": len(calls), "ops": ops, "list_s": round(after_s, 3)}
+        if before is not None:
+            before_s, old = timed(before, calls, repeat)
+            row.update(before_s=round(before_s, 3), same=old == outcome)
+        rows.append(row)
+        print(program_table(rows[-1:], against).splitlines()[2], flush=True)
+    return rows
+
+
+def program_table(rows: list[dict], against: str | None) -> str:
+    head = f"| {'program':<34} | blocks | ops  |"
+    head += f" {against or 'before'} s | after s | speed-up | same |" if against else " list s |"
+    lines = [head, "|" + "|".join("-" * len(c) for c in head.split("|")[1:-1]) + "|"]
+    for r in rows:
+        line = f"| {r['program']:<34} | {r['blocks']:>6} | {r['ops']:>4} |"
+        if against:
+            line += (f" {r['before_s']:>{len(against) + 2}.2f} | {r['list_s']:>7.2f} | "
+                     f"{r['before_s'] / max(r['list_s'], 1e-9):>7.2f}x | "
+                     f"{'yes' if r['same'] else 'NO':>4} |")
+        else:
+            line += f" {r['list_s']:>6.2f} |"
+        lines.append(line)
+    if against and rows:
+        total_before = sum(r["before_s"] for r in rows)
+        total_after = sum(r["list_s"] for r in rows)
+        lines.append(f"| {'total':<34} | {sum(r['blocks'] for r in rows):>6} | "
+                     f"{sum(r['ops'] for r in rows):>4} | {total_before:>{len(against) + 2}.2f} | "
+                     f"{total_after:>7.2f} | {total_before / max(total_after, 1e-9):>7.2f}x | "
+                     f"{'yes' if all(r['same'] for r in rows) else 'NO':>4} |")
+    return "\n".join(lines)
+
+
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--programs", action="store_true",
+                   help="the list scheduler's time per program instead (see above)")
+    p.add_argument("--against", metavar="REV",
+                   help="with --programs: also time list_sched.py of this git revision")
+    p.add_argument("--only", default="", metavar="TEXT",
+                   help="with --programs: the programs whose name contains TEXT")
+    p.add_argument("--repeat", type=int, default=1, metavar="N",
+                   help="with --programs: the best of N rounds")
     p.add_argument("--time-limit", type=float, default=60.0, help="CP-SAT seconds per graph")
     p.add_argument("--cpsat-max-ops", type=int, default=1000,
                    help="run CP-SAT only on graphs with at most this many ops")
     p.add_argument("--no-cpsat", action="store_true", help="list scheduler only")
     p.add_argument("--json", metavar="FILE", help="also write the rows as JSON")
     args = p.parse_args()
+    if args.programs:
+        rows = program_rows(args.only, args.against, args.repeat)
+        print()
+        print(program_table(rows, args.against))
+        if args.json:
+            Path(args.json).write_text(json.dumps(rows, indent=2) + "\n")
+        return 1 if any(not r.get("same", True) for r in rows) else 0
+    if args.against:
+        p.error("--against needs --programs")
     graphs = [(name, random_graph(**kw)) for name, kw in SYNTHETIC]
     ne = ne_example()
     if ne is not None:

@@ -37,6 +37,7 @@ that issued it, so nothing is in flight across the branch.
 
 from __future__ import annotations
 
+import bisect
 import heapq
 from collections import Counter
 from dataclasses import dataclass
@@ -54,7 +55,7 @@ from apacc.sched.bounds import (
 )
 from apacc.sched.schedule import Schedule
 
-SNAPSHOT_EVERY = 16
+SNAPSHOT_EVERY = 32
 """A run kept for forking (`_run`) records its state every this many cycles."""
 
 UNITS = ("add", "mul")
@@ -160,6 +161,11 @@ class _Shape:
                    reference_profile(g), reference_order(g), writes, offset, latency)
 
     @cached_property
+    def profile_max(self) -> _RangeMax:
+        """Maxima of `profile` over ranges."""
+        return _RangeMax(self.profile)
+
+    @cached_property
     def start(self) -> tuple[dict[int, int], dict[int, int], list[int], list[int]]:
         """What every run starts from: readers and operands left per node, the inputs,
         and the nodes ready at once (no value operands, not inputs)."""
@@ -178,11 +184,12 @@ class _Shape:
         tables above: the peak is reached once a cycle's starts are in, so it is the
         largest count of starts less ends up to some cycle."""
         change: dict[int, int] = {}  # values live from the end of a cycle on, less those
+        writes, offset, readers, when = self.writes, self.offset, self.readers, cycle.__getitem__
         for n, t in cycle.items():  # that end there: ends free before starts claim
-            if self.writes[n]:
-                start = t + self.offset[n]
-                reads = self.readers[n]
-                stop = max([cycle[u] for u in reads]) if reads else start + 1
+            if writes[n]:
+                start = t + offset[n]
+                reads = readers[n]
+                stop = max(map(when, reads)) if reads else start + 1
                 change[start] = change.get(start, 0) + 1
                 change[stop] = change.get(stop, 0) - 1
         live = peak = 0
@@ -358,7 +365,8 @@ class _ListScheduler:
         self.position = {n: i for i, n in enumerate(self.order)}
         self.head = 0  # the first unissued node of `order`
         self.furthest = -1  # the furthest position of `order` issued
-        self.profile_max = _RangeMax(shape.profile if self.order else [])
+        self.limit: int | None = None  # `_window_limit`, until the next issue
+        self.profile_max = shape.profile_max
         self.reference = shape.reference
         if self.order:
             self.least_budget = value_budget  # `_inside` depends on the budget itself
@@ -374,7 +382,7 @@ class _ListScheduler:
         self.cycle: dict[int, int] = {}
         self.ready: dict[str, list] = {"add": [], "mul": [], "output": []}
         self.unread = [(self.rank[n], n) for n in inputs]
-        heapq.heapify(self.unread)
+        self.unread.sort()  # a heap, and sorted (`_top`)
         self.in_flight: list[tuple[int, int]] = []  # (ready cycle, node)
         self.occupied = 0  # values whose register is claimed
         self.landings: list[int] = []  # cycles whose write claims a register (exact count)
@@ -518,12 +526,14 @@ class _ListScheduler:
     def _best_ready(self, kind: str, word: list[int], t: int) -> int | None:
         """The most urgent ready op of `kind` that can issue beside `word` (a type-1 word
         holding at most the add); when the budget binds, `_freeing_most`."""
-        heap, cycle = self.ready[kind], self.cycle
-        while heap and heap[0][1] in cycle:
-            heapq.heappop(heap)
-        if not heap:
-            return None
-        top = self._top(heap) if self.order else heap[0][1]
+        heap = self.ready[kind]
+        if self.order:
+            top = self._top(heap)
+        else:  # `_top`, written out
+            cycle = self.cycle
+            while heap and heap[0][1] in cycle:
+                heapq.heappop(heap)
+            top = heap[0][1] if heap else None
         if top is None:
             return None
         if not (self._binding() if self.binds is None else self.binds):
@@ -559,7 +569,8 @@ class _ListScheduler:
         cycle = self.cycle
         if len(heap) > 2 * (len(self.kind) - len(cycle)):
             heap[:] = [entry for entry in heap if entry[1] not in cycle]
-            heapq.heapify(heap)
+            if not self.order:  # a window's list stays sorted
+                heapq.heapify(heap)
         claimed = self.occupied + self._net(word)
         room = self.value_budget - claimed  # the largest net that fits
         beside = self.operands[word[0]] if word else ()
@@ -585,17 +596,22 @@ class _ListScheduler:
         return best if self._bus_free(best, word, t) else None
 
     def _top(self, heap: list) -> int | None:
-        """The heap's first unissued node (the first inside the window, if there is one)."""
+        """The heap's first unissued node (the first inside the window, if there is one:
+        for "window" the heaps are sorted lists, read from the front)."""
         cycle = self.cycle
-        while heap and heap[0][1] in cycle:
-            heapq.heappop(heap)
-        if not heap:
-            return None
         if not self.order:
-            return heap[0][1]
-        inside = [entry for entry in heap
-                  if entry[1] not in cycle and self._inside(entry[1])]
-        return min(inside)[1] if inside else None
+            while heap and heap[0][1] in cycle:
+                heapq.heappop(heap)
+            return heap[0][1] if heap else None
+        while heap and heap[0][1] in cycle:
+            del heap[0]
+        if self.limit is None:
+            self.limit = self._window_limit()
+        head, limit, position = self.head, self.limit, self.position
+        for _, n in heap:  # `_inside`, written out
+            if n not in cycle and (position[n] <= limit or position[n] == head):
+                return n
+        return None
 
     def _inside(self, n: int) -> bool:
         """May n issue now?  Always, except for "window": the nodes of the reference order
@@ -609,13 +625,32 @@ class _ListScheduler:
         if not self.order:
             return True
         p = self.position[n]
-        if p == self.head:
-            return True
-        if p >= self.head + WINDOW_REACH * (self.value_budget - self.reference + 1):
-            return False
-        issued_beyond = len(self.cycle) - self.head
-        peak = self.profile_max(self.head, max(p, self.furthest) + 1)
-        return peak + issued_beyond + 1 <= self.value_budget
+        if self.limit is None:
+            self.limit = self._window_limit()
+        return p == self.head or p <= self.limit
+
+    def _window_limit(self) -> int:
+        """The last position `_inside` admits beside the head, until the next issue.  Up to
+        the furthest position of E the profile's maximum is that over [head, furthest]
+        whatever n is; beyond it, the maximum only grows with n's position, so the
+        positions that fit are those before the first profile entry that does not, and
+        before the reach of `WINDOW_REACH`."""
+        head, furthest, profile_max = self.head, self.furthest, self.profile_max
+        reach = head + WINDOW_REACH * (self.value_budget - self.reference + 1)
+        room = self.value_budget - (len(self.cycle) - head) - 1  # the peak that fits
+        if profile_max(head, furthest + 1) > room:
+            return -1
+        start = max(head, furthest + 1)
+        fits, beyond = start - 1, min(reach, len(self.order)) - 1
+        if beyond <= fits:
+            return beyond
+        while fits < beyond:  # the last position whose range max from `start` fits
+            mid = (fits + beyond + 1) // 2
+            if profile_max(start, mid + 1) <= room:
+                fits = mid
+            else:
+                beyond = mid - 1
+        return fits
 
     # ---------------------------------------------------------------- measures
 
@@ -691,7 +726,10 @@ class _ListScheduler:
     def _make_ready(self, n: int) -> None:
         kind = self.kind[n]
         key = (self.ready_at[n], n) if kind == "output" else self.rank[n]
-        heapq.heappush(self.ready[kind], (key, n))
+        if self.order:
+            bisect.insort(self.ready[kind], (key, n))
+        else:
+            heapq.heappush(self.ready[kind], (key, n))
 
     def _issue(self, n: int, t: int) -> None:
         kind = self.kind[n]
@@ -701,6 +739,7 @@ class _ListScheduler:
             self.furthest = max(self.furthest, self.position[n])
             while self.head < len(self.order) and self.order[self.head] in self.cycle:
                 self.head += 1
+            self.limit = None
         left = self.readers_left
         for a in self.operands[n]:
             left[a] -= 1

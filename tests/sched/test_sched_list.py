@@ -3,18 +3,22 @@ independent verifier, whatever the graph and the register budget; it is never be
 lower bound, optimal on shapes whose optimum is worked out by hand, deterministic, and
 when the budget binds it delays ops rather than failing."""
 
+from unittest import mock
+
 import networkx as nx
 import pytest
-from hypothesis import given, settings
+from hypothesis import event, given, settings
 from hypothesis import strategies as st
 from schedkit import chain, chains, graphs, independent, random_graph, schedule, scheduled
 
 from apacc.errors import ScheduleError
 from apacc.ir import graph as ir
 from apacc.machine import APAC, Machine
+from apacc.sched import list_sched
 from apacc.sched.bounds import heights, lower_bounds
 from apacc.sched.list_sched import (
     _best_run,
+    _Failed,
     _Shape,
     list_schedule,
     reference_order,
@@ -203,3 +207,46 @@ def test_the_kept_schedule_is_never_longer_than_the_run_by_id(g):
     by_id = shortest_run(_Shape.of(g, APAC, aim), values, values, bounds.value,
                          tie_breaks(g)[0])
     assert list_schedule(g).length <= by_id[1]
+
+
+def assert_resumed_runs_are_fresh_runs(g, machine, which, budgets) -> int:
+    """`_run` resumes a run at a lower budget from a snapshot of the one above it, or
+    takes that run whole: every result, least budget and error must be the one a fresh
+    run gives (a state the snapshots miss shows here; snapshots every 3 cycles, so that
+    most runs resume late).  Returns how many runs resumed past cycle 0."""
+    bounds = lower_bounds(g, machine)
+    shape = _Shape.of(g, machine, max(bounds.resource, bounds.critical_path))
+    tie = tie_breaks(g)[which]
+    forks: dict = {}
+    resumed = 0
+    with mock.patch.object(list_sched, "SNAPSHOT_EVERY", 3):
+        for budget in [machine.registers - len(ir.constants(g)),
+                       *sorted(set(budgets), reverse=True)]:
+            outcomes = []
+            for kept in (forks, None):
+                try:
+                    outcomes.append(_best_run(shape, budget, bounds.value, tie, kept))
+                except _Failed as e:
+                    outcomes.append((e.error.message, e.least))
+            assert outcomes[0] == outcomes[1], budget
+            resumed += sum(run.clock[0] > 0 for key, run in forks.items() if key != "rank")
+    return resumed
+
+
+@settings(max_examples=40, deadline=None)
+@given(graphs(max_ops=150), st.integers(0, 3),
+       st.lists(st.integers(2, 60), min_size=1, max_size=6),
+       st.sampled_from([APAC, Machine(rf_writes_per_cycle=1)]))
+def test_a_run_resumed_from_the_run_above_it_is_the_run_made_afresh(g, which, budgets,
+                                                                     machine):
+    resumed = assert_resumed_runs_are_fresh_runs(g, machine, which, budgets)
+    event(f"resumed runs: {min(resumed, 5)}{'+' if resumed >= 5 else ''}")
+
+
+@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("writes", [1, 2])
+def test_runs_resumed_late_on_a_busy_input_bus_are_the_runs_made_afresh(seed, writes):
+    # a budget ladder on which most runs resume late, beside writes still landing
+    g = random_graph(seed, ops=120, inputs=8, outputs=4, locality=30)
+    machine = Machine(rf_writes_per_cycle=writes)
+    assert assert_resumed_runs_are_fresh_runs(g, machine, 0, [40, 30, 25, 20, 15, 12, 10])
