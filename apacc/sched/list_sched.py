@@ -151,14 +151,15 @@ class _Shape:
 
     @classmethod
     def of(cls, g: nx.DiGraph, machine: Machine, aim: int) -> _Shape:
-        kind = {n: ir.op(g, n) for n in g.nodes if ir.op(g, n) != "const"}
+        kind = {n: k for n in g.nodes if (k := ir.op(g, n)) != "const"}
+        order = reference_order(g)
         operands = {n: sorted({a for a in ir.args(g, n) if a in kind}) for n in kind}
         readers = {n: ir.users(g, n) for n in kind}
         writes = {n: k in VALUE_OPS for n, k in kind.items()}
         offset = {n: machine.write_offset(k) for n, k in kind.items() if writes[n]}
         latency = {n: machine.latency(k) for n, k in kind.items()}
         return cls(g, machine, aim, kind, operands, readers, heights(g, machine),
-                   reference_profile(g), reference_order(g), writes, offset, latency)
+                   reference_profile(g, order), order, writes, offset, latency)
 
     @cached_property
     def profile_max(self) -> _RangeMax:
@@ -808,14 +809,14 @@ def reference_order(g: nx.DiGraph) -> list[int]:
     return sorted((n for n in g.nodes if ir.op(g, n) != "const"), key=place)
 
 
-def reference_profile(g: nx.DiGraph) -> list[int]:
-    """Values live after each node of `reference_order`, run one node at a time (a value
-    nobody reads counted live to the end); its maximum is the reference order's pressure,
-    which the "window" strategy fits."""
+def reference_profile(g: nx.DiGraph, order: list[int] | None = None) -> list[int]:
+    """Values live after each node of `reference_order` (`order`, when known), run one
+    node at a time (a value nobody reads counted live to the end); its maximum is the
+    reference order's pressure, which the "window" strategy fits."""
     readers_left = {n: len(ir.users(g, n)) for n in g.nodes}
     live = 0
     profile = []
-    for n in reference_order(g):
+    for n in reference_order(g) if order is None else order:
         for a in set(ir.args(g, n)):
             if ir.op(g, a) != "const":
                 readers_left[a] -= 1
