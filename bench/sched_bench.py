@@ -193,11 +193,11 @@ def program_rows(only: str, against: str | None, repeat: int) -> list[dict]:
 
 
 def program_table(rows: list[dict], against: str | None) -> str:
-    head = f"| {'program':<34} | blocks | ops  |"
+    head = f"| {'program':<34} | blocks |   ops |"
     head += f" {against or 'before'} s | after s | speed-up | same |" if against else " list s |"
     lines = [head, "|" + "|".join("-" * len(c) for c in head.split("|")[1:-1]) + "|"]
     for r in rows:
-        line = f"| {r['program']:<34} | {r['blocks']:>6} | {r['ops']:>4} |"
+        line = f"| {r['program']:<34} | {r['blocks']:>6} | {r['ops']:>5} |"
         if against:
             line += (f" {r['before_s']:>{len(against) + 2}.2f} | {r['list_s']:>7.2f} | "
                      f"{r['before_s'] / max(r['list_s'], 1e-9):>7.2f}x | "
@@ -209,7 +209,7 @@ def program_table(rows: list[dict], against: str | None) -> str:
         total_before = sum(r["before_s"] for r in rows)
         total_after = sum(r["list_s"] for r in rows)
         lines.append(f"| {'total':<34} | {sum(r['blocks'] for r in rows):>6} | "
-                     f"{sum(r['ops'] for r in rows):>4} | {total_before:>{len(against) + 2}.2f} | "
+                     f"{sum(r['ops'] for r in rows):>5} | {total_before:>{len(against) + 2}.2f} | "
                      f"{total_after:>7.2f} | {total_before / max(total_after, 1e-9):>7.2f}x | "
                      f"{'yes' if all(r['same'] for r in rows) else 'NO':>4} |")
     return "\n".join(lines)
