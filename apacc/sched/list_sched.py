@@ -37,9 +37,11 @@ that issued it, so nothing is in flight across the branch.
 
 from __future__ import annotations
 
+import bisect
 import heapq
 from collections import Counter
 from dataclasses import dataclass
+from functools import cached_property
 
 import networkx as nx
 
@@ -51,8 +53,10 @@ from apacc.sched.bounds import (
     heights,
     lower_bounds,
 )
-from apacc.sched.regalloc import cycle_intervals, most_live
 from apacc.sched.schedule import Schedule
+
+SNAPSHOT_EVERY = 32
+"""A run kept for forking (`_run`) records its state every this many cycles."""
 
 UNITS = ("add", "mul")
 """The ops of a type-1 word: one on the AU, one on the MU."""
@@ -103,7 +107,7 @@ def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None 
     value_budget, top = budget - len(constants), machine.registers - len(constants)
     first, *others = tie_breaks(g)
     cycle, length = shortest_run(shape, value_budget, top, bounds.value, first)
-    key = (length, most_live(cycle_intervals(g, cycle, machine)))
+    key = (length, shape.registers(cycle))
     for tie in others:  # the shortest, then the fewest registers, then the first
         if length <= bounds.value:
             break
@@ -111,7 +115,7 @@ def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None 
             run = shortest_run(shape, value_budget, top, bounds.value, tie)
         except ScheduleError:
             continue
-        run_key = (run[1], most_live(cycle_intervals(g, run[0], machine)))
+        run_key = (run[1], shape.registers(run[0]))
         if run_key < key:
             (cycle, length), key = run, run_key
     status = "optimal" if length == bounds.value else "list"
@@ -123,7 +127,9 @@ def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None 
 class _Shape:
     """What every run on one graph shares: the graph, the machine, the aim (the larger of
     the resource and critical-path bounds), each node's kind, distinct value operands,
-    readers and height, and the reference order's pressure."""
+    readers and height, the reference order's pressure, and the machine's timing per
+    node, looked up once here rather than at every query of a run: whether the node
+    writes a register (`VALUE_OPS`), its write offset and its latency (0 for an output)."""
 
     g: nx.DiGraph
     machine: Machine
@@ -134,6 +140,9 @@ class _Shape:
     height: dict[int, int]
     profile: list[int]  # `reference_profile`
     order: list[int]  # `reference_order`
+    writes: dict[int, bool]  # kind in VALUE_OPS
+    offset: dict[int, int]  # `Machine.write_offset`, for the nodes that write
+    latency: dict[int, int]  # `Machine.latency`
 
     @property
     def reference(self) -> int:
@@ -142,17 +151,53 @@ class _Shape:
 
     @classmethod
     def of(cls, g: nx.DiGraph, machine: Machine, aim: int) -> _Shape:
-        kind = {n: ir.op(g, n) for n in g.nodes if ir.op(g, n) != "const"}
+        kind = {n: k for n in g.nodes if (k := ir.op(g, n)) != "const"}
+        order = reference_order(g)
         operands = {n: sorted({a for a in ir.args(g, n) if a in kind}) for n in kind}
         readers = {n: ir.users(g, n) for n in kind}
+        writes = {n: k in VALUE_OPS for n, k in kind.items()}
+        offset = {n: machine.write_offset(k) for n, k in kind.items() if writes[n]}
+        latency = {n: machine.latency(k) for n, k in kind.items()}
         return cls(g, machine, aim, kind, operands, readers, heights(g, machine),
-                   reference_profile(g), reference_order(g))
+                   reference_profile(g, order), order, writes, offset, latency)
+
+    @cached_property
+    def profile_max(self) -> _RangeMax:
+        """Maxima of `profile` over ranges."""
+        return _RangeMax(self.profile)
+
+    @cached_property
+    def start(self) -> tuple[dict[int, int], dict[int, int], list[int], list[int]]:
+        """What every run starts from: readers and operands left per node, the inputs,
+        and the nodes ready at once (no value operands, not inputs)."""
+        return ({n: len(r) for n, r in self.readers.items()},
+                {n: len(a) for n, a in self.operands.items()}, ir.inputs(self.g),
+                [n for n, k in self.kind.items() if k != "input" and not self.operands[n]])
 
     @property
     def floor(self) -> int:
         """Value registers every schedule needs at least: an op's distinct value operands
         are all live when it issues."""
         return max([0] + [len(a) for a in self.operands.values()])
+
+    def registers(self, cycle: dict[int, int]) -> int:
+        """`most_live(cycle_intervals(g, cycle, machine))` for a run's cycles, from the
+        tables above: the peak is reached once a cycle's starts are in, so it is the
+        largest count of starts less ends up to some cycle."""
+        change: dict[int, int] = {}  # values live from the end of a cycle on, less those
+        writes, offset, readers, when = self.writes, self.offset, self.readers, cycle.__getitem__
+        for n, t in cycle.items():  # that end there: ends free before starts claim
+            if writes[n]:
+                start = t + offset[n]
+                reads = readers[n]
+                stop = max(map(when, reads)) if reads else start + 1
+                change[start] = change.get(start, 0) + 1
+                change[stop] = change.get(stop, 0) - 1
+        live = peak = 0
+        for c in sorted(change):
+            live += change[c]
+            peak = max(peak, live)
+        return peak
 
 
 def ladder(top_least: int, floor: int, reference: int) -> list[int]:
@@ -185,17 +230,18 @@ def shortest_run(shape: _Shape, value_budget: int, top: int, bound: int,
     best_key = None  # (length, registers) of `best`
     failure: ScheduleError | None = None
     covered = None  # the least budget the last run stands for
+    forks: dict = {}  # `_run`
     steps = [top]
     while steps:
         budget = steps.pop(0)
         if covered is not None and budget >= covered:
             continue
         try:
-            run, covered = _best_run(shape, budget, bound, tie)
+            run, covered = _best_run(shape, budget, bound, tie, forks)
         except _Failed as e:
             failure, covered = failure or e.error, e.least
         else:
-            key = (run[1], most_live(cycle_intervals(shape.g, run[0], shape.machine)))
+            key = (run[1], shape.registers(run[0]))
             if key[1] <= value_budget and (best_key is None or key < best_key):
                 best, best_key = run, key
             if best_key is not None and best_key[0] <= bound:
@@ -217,57 +263,101 @@ class _Failed(Exception):
         self.error, self.least = error, least
 
 
-def _best_run(shape: _Shape, budget: int, bound: int, tie: dict[int, int]
-              ) -> tuple[tuple[dict[int, int], int], int]:
+def _best_run(shape: _Shape, budget: int, bound: int, tie: dict[int, int],
+              forks: dict | None = None) -> tuple[tuple[dict[int, int], int], int]:
     """((cycles, length), least budget making the same decisions) at value budget
     `budget`: the shorter of the height run and the justified run (not needed when the
     first meets `bound`) of the first strategy that meets the budget, equally tall ops
-    ranked by `tie`; `_Failed` when none does."""
+    ranked by `tie`; `_Failed` when none does.  `forks` as in `_run`."""
     failure = None
     least = 0
     for strategy in STRATEGIES:
-        run = _ListScheduler(shape, budget, strategy, shape.height, tie)
         try:
-            first = run.schedule()
-        except ScheduleError as e:
-            failure = e
+            first, first_least = _run(shape, budget, strategy, shape.height, tie, forks)
+        except _Failed as e:
+            failure, least = e.error, max(least, e.least)
             continue
-        finally:
-            least = max(least, run.least_budget)
+        least = max(least, first_least)
         if first[1] <= bound:
             return first, least
-        again_run = _ListScheduler(shape, budget, strategy,
-                                   justified_heights(shape, *first), tie)
         try:
-            again = again_run.schedule()
-        except ScheduleError:
-            return first, max(least, again_run.least_budget)
-        least = max(least, again_run.least_budget)
+            again, again_least = _run(shape, budget, strategy,
+                                      justified_heights(shape, *first), tie, forks)
+        except _Failed as e:
+            return first, max(least, e.least)
+        least = max(least, again_least)
         return (again if again[1] < first[1] else first), least
     assert failure is not None
     raise _Failed(failure, least)
+
+
+def _run(shape: _Shape, budget: int, strategy: str, height: dict[int, int],
+         tie: dict[int, int], forks: dict | None) -> tuple[tuple[dict[int, int], int], int]:
+    """((cycles, length), least budget) of one `_ListScheduler` run; `_Failed` when it
+    fails.
+
+    `forks` (one per tie: `shortest_run`'s runs descend in budget) keeps the last run of
+    each strategy, by height and by justified height, and the ranks by height.  A run
+    makes the same decisions at every budget from its least budget so far up to its own
+    (`_ListScheduler._fits`), so a run at a lower budget with the same heights is that
+    run up to its last snapshot whose least budget fits, and is resumed from there; when
+    the whole run fits, its result is the answer.  ("window" depends on the budget
+    itself: never forked.)"""
+    if forks is None or strategy == "window":
+        run = _ListScheduler(shape, budget, strategy, height, tie)
+    else:
+        key = (strategy, height is shape.height)
+        source = forks.get(key)
+        if (source is not None and budget <= source.value_budget
+                and source.height == height):
+            if source.result is not None and source.least_budget <= budget:
+                return source.result, source.least_budget
+            run = _ListScheduler(shape, budget, strategy, height, tie, source.rank)
+            run.resume(source)
+        else:
+            run = _ListScheduler(shape, budget, strategy, height, tie,
+                                 forks.get("rank") if height is shape.height else None)
+            run.snapshots = []
+        forks[key] = run
+        if height is shape.height:
+            forks["rank"] = run.rank
+    try:
+        return run.schedule(), run.least_budget
+    except ScheduleError as e:
+        raise _Failed(e, run.least_budget) from None
 
 
 def justified_heights(shape: _Shape, cycle: dict[int, int], length: int) -> dict[int, int]:
     """Heights measured on a finished schedule: length minus the latest cycle each node
     could have issued in without moving its readers."""
     height = {}
+    readers, latency = shape.readers, shape.latency
     for n, tallest in shape.height.items():
-        readers = shape.readers[n]
-        latest = (min(cycle[r] for r in readers) - shape.machine.latency(shape.kind[n])
-                  if readers else length - tallest)
+        reads = readers[n]
+        latest = min(cycle[r] for r in reads) - latency[n] if reads else length - tallest
         height[n] = length - latest
     return height
 
 
+def ranks(height: dict[int, int], tie: dict[int, int]) -> dict[int, tuple[int, int, int]]:
+    """The order ready ops and unread inputs are served in, first first: the tallest (the
+    longest chain to the end of the body), then the larger `tie`, then the lowest id."""
+    return {n: (-h, -tie.get(n, 0), n) for n, h in height.items()}
+
+
 class _ListScheduler:
-    """The state of one list-scheduling run; `schedule()` runs it."""
+    """The state of one list-scheduling run; `schedule()` runs it (`rank`: `ranks(height,
+    tie)`, when known).
+
+    Every decision that depends on the budget raises `least_budget` as `_fits` does; where
+    a query's answer is already known (`_binding` once per cycle; the pick among ready ops
+    under a binding budget, which asks about every candidate at once) it is asked once."""
 
     def __init__(self, shape: _Shape, value_budget: int, strategy: str,
-                 height: dict[int, int], tie: dict[int, int]):
-        g = shape.g
-        self.machine, self.value_budget = shape.machine, value_budget
-        self.aim, self.height, self.tie = shape.aim, height, tie
+                 height: dict[int, int], tie: dict[int, int],
+                 rank: dict[int, tuple[int, int, int]] | None = None):
+        self.shape, self.machine, self.value_budget = shape, shape.machine, value_budget
+        self.aim, self.height = shape.aim, height
         self.always_binding = strategy == "pressure"
         self.least_budget = 0  # the least budget at which every decision so far is the same
         self.count_from_write = strategy == "height"
@@ -276,35 +366,47 @@ class _ListScheduler:
         self.position = {n: i for i, n in enumerate(self.order)}
         self.head = 0  # the first unissued node of `order`
         self.furthest = -1  # the furthest position of `order` issued
-        self.profile_max = _RangeMax(shape.profile if self.order else [])
+        self.limit: int | None = None  # `_window_limit`, until the next issue
+        self.profile_max = shape.profile_max
         self.reference = shape.reference
         if self.order:
             self.least_budget = value_budget  # `_inside` depends on the budget itself
         self.kind, self.operands, self.readers = shape.kind, shape.operands, shape.readers
-        self.readers_left = {n: len(self.readers[n]) for n in self.kind}
-        self.operands_left = {n: len(self.operands[n]) for n in self.kind}
+        self.writes, self.offset = shape.writes, shape.offset
+        self.rf_writes = shape.machine.rf_writes_per_cycle
+        self.rank = rank if rank is not None else ranks(height, tie)
+        readers_left, operands_left, inputs, sources = shape.start
+        self.readers_left, self.operands_left = dict(readers_left), dict(operands_left)
         self.ready_at = dict.fromkeys(self.kind, 0)
+        self.latency = shape.latency
         self.remaining = Counter(self.kind.values())
         self.cycle: dict[int, int] = {}
         self.ready: dict[str, list] = {"add": [], "mul": [], "output": []}
-        self.unread = [(self.rank(n), n) for n in ir.inputs(g)]
-        heapq.heapify(self.unread)
+        self.unread = [(self.rank[n], n) for n in inputs]
+        self.unread.sort()  # a heap, and sorted (`_top`)
         self.in_flight: list[tuple[int, int]] = []  # (ready cycle, node)
         self.occupied = 0  # values whose register is claimed
         self.landings: list[int] = []  # cycles whose write claims a register (exact count)
         self.releases: list[int] = []  # cycles at which an unread value's register frees
-        self.landing: Counter[int] = Counter()  # RF writes landing per cycle
+        self.landing: dict[int, int] = {}  # RF writes landing per cycle
         self.last_landing = -1
-        for n, kind in self.kind.items():
-            if kind != "input" and not self.operands[n]:
-                self._make_ready(n)
+        self.binds: bool | None = None  # `_binding()` in the current cycle, once asked
+        self.clock = (0, -1, 1)  # `schedule`'s cycle, last type-1 word and end, at start
+        self.snapshots: list[tuple] | None = None  # `_snapshot`s, when kept (`_run`)
+        self.result: tuple[dict[int, int], int] | None = None  # `schedule`'s, once done
+        for n in sources:
+            self._make_ready(n)
 
     # ---------------------------------------------------------------- the main loop
 
     def schedule(self) -> tuple[dict[int, int], int]:
         """Issue every node; return (cycle of each node, body length)."""
-        t, last_type1, end = 0, -1, 1
-        while len(self.cycle) < len(self.kind):
+        t, last_type1, end = self.clock
+        kind, readers, offset, snapshots = self.kind, self.readers, self.offset, self.snapshots
+        while len(self.cycle) < len(kind):
+            if snapshots is not None and not t % SNAPSHOT_EVERY and (
+                    not snapshots or snapshots[-1][0] < t):
+                snapshots.append(self._snapshot(t, last_type1, end))
             self._advance_to(t)
             word = self.pick(t)
             if not word and self._stuck(t):
@@ -315,11 +417,10 @@ class _ListScheduler:
                     "ready operation needs one more")
             for n in word:
                 self._issue(n, t)
-                kind = self.kind[n]
-                if kind in UNITS:
+                if kind[n] in UNITS:
                     last_type1 = t
-                    if not self.readers[n]:
-                        end = max(end, t + self.machine.write_offset(kind) + 1)
+                    if not readers[n]:
+                        end = max(end, t + offset[n] + 1)
             if not self._fits(self.occupied):
                 raise ScheduleError(f"register budget cannot be met: at cycle {t + 1}, "
                                     f"{self.occupied} live values need the "
@@ -327,18 +428,50 @@ class _ListScheduler:
             if word:
                 end = max(end, t + 1)
             t += 1
-        return self.cycle, max(end, last_type1 + 2)
+        self.result = self.cycle, max(end, last_type1 + 2)
+        return self.result
+
+    def _snapshot(self, t: int, last_type1: int, end: int) -> tuple:
+        """The run's state at the start of cycle t (before `_advance_to`), for `resume`."""
+        return (t, self.least_budget, (t, last_type1, end), self.occupied, self.last_landing,
+                *(dict(d) for d in (self.cycle, self.readers_left, self.operands_left,
+                                    self.ready_at, self.remaining, self.landing)),
+                *(list(h) for h in (self.ready["add"], self.ready["mul"],
+                                    self.ready["output"], self.unread, self.in_flight,
+                                    self.landings, self.releases)))
+
+    def resume(self, source: _ListScheduler) -> None:
+        """Start from the last snapshot of `source`, a run with the same heights and tie at
+        a budget at least this one's, whose least budget fits this one's: up to there
+        `source` made every decision as this run would (`_fits`).  Its snapshots up to
+        there are this run's too."""
+        kept = source.snapshots or []
+        i = max(j for j, snap in enumerate(kept) if snap[1] <= self.value_budget)
+        (_, self.least_budget, self.clock, self.occupied, self.last_landing, cycle, readers_left,
+         operands_left, ready_at, remaining, landing, *heaps) = kept[i]
+        self.cycle, self.readers_left, self.operands_left = (
+            dict(cycle), dict(readers_left), dict(operands_left))
+        self.ready_at, self.remaining, self.landing = (
+            dict(ready_at), Counter(remaining), dict(landing))
+        adds, muls, outputs, unread, in_flight, landings, releases = (list(h) for h in heaps)
+        self.ready = {"add": adds, "mul": muls, "output": outputs}
+        self.unread, self.in_flight, self.landings, self.releases = (
+            unread, in_flight, landings, releases)
+        self.snapshots = kept[:i + 1]
 
     def pick(self, t: int) -> list[int]:
         """The word for cycle t: free registers when the budget binds, else serve the
         most urgent op when it is urgent, else keep both units busy, else read an input
         rather than run a lone op, else run a balanced lone op rather than only write.
         (The "pressure" strategy reads inputs only when no add or multiply can issue.)"""
+        self.binds = True if self.always_binding else None
         type1, type2 = self._type1_word(t), self._type2_word(t)
         if not type1 or not type2:
             return type1 or type2
-        if self._binding() and self._net(type1) != self._net(type2):
-            return min(type1, type2, key=self._net)
+        if self._binding():
+            net1, net2 = self._net(type1), self._net(type2)
+            if net1 != net2:
+                return type1 if net1 < net2 else type2
         if self.lazy_reads:
             return type1
         slack1, slack2 = self._slack(type1, t), self._slack(type2, t)
@@ -351,18 +484,26 @@ class _ListScheduler:
         return type1 if self._balanced(type1) else type2
 
     def _can_issue(self, n: int, word: list[int], t: int) -> bool:
-        """Could n issue at t beside `word`: operands ready, a bus slot, registers?"""
-        kind = self.kind[n]
-        if kind != "input" and (self.operands_left[n] or self.ready_at[n] > t):
+        """Could n, a ready op or an unread input (its operands are readable at t), issue
+        at t beside `word`: a bus slot, registers?"""
+        if not self._bus_free(n, word, t):
             return False
-        if kind in VALUE_OPS:
-            lands = t + self.machine.write_offset(kind)
-            writes = self.landing[lands] + sum(
-                1 for m in word if self.kind[m] in VALUE_OPS
-                and t + self.machine.write_offset(self.kind[m]) == lands)
-            if writes >= self.machine.rf_writes_per_cycle:
-                return False
-        return self._fits(self.occupied + self._net([*word, n]))
+        registers = self.occupied + self._net([*word, n])
+        if registers > self.value_budget:  # `_fits`, written out
+            return False
+        if registers > self.least_budget:
+            self.least_budget = registers
+        return True
+
+    def _bus_free(self, n: int, word: list[int], t: int) -> bool:
+        """Is there an RF write slot left where n's write lands, beside `word`'s?"""
+        if not self.writes[n]:
+            return True
+        lands = t + self.offset[n]
+        writes = self.landing.get(lands, 0)
+        for m in word:
+            writes += self.writes[m] and t + self.offset[m] == lands
+        return writes < self.rf_writes
 
     # ---------------------------------------------------------------- candidate words
 
@@ -376,50 +517,102 @@ class _ListScheduler:
 
     def _type2_word(self, t: int) -> list[int]:
         word = []
-        output = self._top(self.ready["output"])
+        output, unread = self._top(self.ready["output"]), self._top(self.unread)
         if output is not None:
             word.append(output)
-        unread = self._top(self.unread)
         if unread is not None and self._can_issue(unread, word, t):
             word.append(unread)
         return word
 
     def _best_ready(self, kind: str, word: list[int], t: int) -> int | None:
-        """The most urgent ready op of `kind` that can issue beside `word`."""
+        """The most urgent ready op of `kind` that can issue beside `word` (a type-1 word
+        holding at most the add); when the budget binds, `_freeing_most`."""
         heap = self.ready[kind]
-        top = self._top(heap)
-        if top is None or not self._can_issue(top, word, t) and not self._binding():
+        if self.order:
+            top = self._top(heap)
+        else:  # `_top`, written out
+            cycle = self.cycle
+            while heap and heap[0][1] in cycle:
+                heapq.heappop(heap)
+            top = heap[0][1] if heap else None
+        if top is None:
             return None
-        if not self._binding():
+        if not (self._binding() if self.binds is None else self.binds):
+            # `_can_issue(top, word, t)`, written out: the common case
+            offset, left, operands = self.offset, self.readers_left, self.operands
+            lands = t + offset[top]
+            writes = self.landing.get(lands, 0)
+            registers = self.occupied + 1
+            mine = operands[top]
+            if word:  # the add beside this multiply
+                m = word[0]
+                writes += t + offset[m] == lands
+                registers += 1
+                for a in operands[m]:
+                    registers -= left[a] == (2 if a in mine else 1)
+                for a in mine:
+                    registers -= left[a] == 1 and a not in operands[m]
+            else:
+                for a in mine:
+                    registers -= left[a] == 1
+            if writes >= self.rf_writes or registers > self.value_budget:
+                return None
+            if registers > self.least_budget:
+                self.least_budget = registers
             return top
-        if len(heap) > 2 * (len(self.kind) - len(self.cycle)):
-            heap[:] = [entry for entry in heap if entry[1] not in self.cycle]
-            heapq.heapify(heap)
+        return self._freeing_most(heap, word, t)
+
+    def _freeing_most(self, heap: list, word: list[int], t: int) -> int | None:
+        """`_best_ready` when the budget binds: of the ready ops in `heap` whose registers
+        fit beside `word`, the one freeing the most, then the most urgent, if its write
+        finds a bus slot.  Every candidate's registers are asked about (`_fits`): only
+        the largest count that fits can raise `least_budget`."""
+        cycle = self.cycle
+        if len(heap) > 2 * (len(self.kind) - len(cycle)):
+            heap[:] = [entry for entry in heap if entry[1] not in cycle]
+            if not self.order:  # a window's list stays sorted
+                heapq.heapify(heap)
         claimed = self.occupied + self._net(word)
-        beside: dict[int, int] = {}
-        for m in word:
-            for a in self.operands[m]:
-                beside[a] = beside.get(a, 0) + 1
-        best, best_key = None, None
-        for _, n in heap:
-            if n in self.cycle or not self._inside(n):
+        room = self.value_budget - claimed  # the largest net that fits
+        beside = self.operands[word[0]] if word else ()
+        left, operands, window = self.readers_left, self.operands, bool(self.order)
+        best, best_net, best_entry, most = None, 0, None, None
+        for entry in heap:
+            n = entry[1]
+            if n in cycle or window and not self._inside(n):
                 continue
-            net = 1 - sum(1 for a in self.operands[n]
-                          if self.readers_left[a] == 1 + beside.get(a, 0))
-            key = (net, *self.rank(n))
-            if self._fits(claimed + net) and (best_key is None or key < best_key):
-                best, best_key = n, key
-        return best if best is not None and self._can_issue(best, word, t) else None
+            net = 1  # one register claimed, minus the operands it reads last
+            for a in operands[n]:
+                if left[a] == (2 if a in beside else 1):
+                    net -= 1
+            if net > room:
+                continue
+            if most is None or net > most:
+                most = net
+            if best is None or net < best_net or net == best_net and entry < best_entry:
+                best, best_net, best_entry = n, net, entry
+        if best is None:
+            return None
+        self._fits(claimed + most)
+        return best if self._bus_free(best, word, t) else None
 
     def _top(self, heap: list) -> int | None:
-        """The heap's first unissued node (the first inside the window, if there is one)."""
-        while heap and heap[0][1] in self.cycle:
-            heapq.heappop(heap)
-        if not self.order or not heap:
+        """The heap's first unissued node (the first inside the window, if there is one:
+        for "window" the heaps are sorted lists, read from the front)."""
+        cycle = self.cycle
+        if not self.order:
+            while heap and heap[0][1] in cycle:
+                heapq.heappop(heap)
             return heap[0][1] if heap else None
-        inside = [entry for entry in heap
-                  if entry[1] not in self.cycle and self._inside(entry[1])]
-        return min(inside)[1] if inside else None
+        while heap and heap[0][1] in cycle:
+            del heap[0]
+        if self.limit is None:
+            self.limit = self._window_limit()
+        head, limit, position = self.head, self.limit, self.position
+        for _, n in heap:  # `_inside`, written out
+            if n not in cycle and (position[n] <= limit or position[n] == head):
+                return n
+        return None
 
     def _inside(self, n: int) -> bool:
         """May n issue now?  Always, except for "window": the nodes of the reference order
@@ -433,21 +626,34 @@ class _ListScheduler:
         if not self.order:
             return True
         p = self.position[n]
-        if p == self.head:
-            return True
-        if p >= self.head + WINDOW_REACH * (self.value_budget - self.reference + 1):
-            return False
-        issued_beyond = len(self.cycle) - self.head
-        peak = self.profile_max(self.head, max(p, self.furthest) + 1)
-        return peak + issued_beyond + 1 <= self.value_budget
+        if self.limit is None:
+            self.limit = self._window_limit()
+        return p == self.head or p <= self.limit
+
+    def _window_limit(self) -> int:
+        """The last position `_inside` admits beside the head, until the next issue.  Up to
+        the furthest position of E the profile's maximum is that over [head, furthest]
+        whatever n is; beyond it, the maximum only grows with n's position, so the
+        positions that fit are those before the first profile entry that does not, and
+        before the reach of `WINDOW_REACH`."""
+        head, furthest, profile_max = self.head, self.furthest, self.profile_max
+        reach = head + WINDOW_REACH * (self.value_budget - self.reference + 1)
+        room = self.value_budget - (len(self.cycle) - head) - 1  # the peak that fits
+        if profile_max(head, furthest + 1) > room:
+            return -1
+        start = max(head, furthest + 1)
+        fits, beyond = start - 1, min(reach, len(self.order)) - 1
+        if beyond <= fits:
+            return beyond
+        while fits < beyond:  # the last position whose range max from `start` fits
+            mid = (fits + beyond + 1) // 2
+            if profile_max(start, mid + 1) <= room:
+                fits = mid
+            else:
+                beyond = mid - 1
+        return fits
 
     # ---------------------------------------------------------------- measures
-
-    def rank(self, n: int) -> tuple[int, int, int]:
-        """The order ready ops and unread inputs are served in, first first: the tallest
-        (the longest chain to the end of the body), then the larger `tie`, then the
-        lowest id."""
-        return (-self.height[n], -self.tie.get(n, 0), n)
 
     def _free(self) -> int:
         return self.value_budget - self.occupied
@@ -458,27 +664,42 @@ class _ListScheduler:
         budget from `least_budget` up to its own."""
         if registers > self.value_budget:
             return False
-        self.least_budget = max(self.least_budget, registers)
+        if registers > self.least_budget:
+            self.least_budget = registers
         return True
 
     def _binding(self) -> bool:
         """Does the budget bind: fewer registers free than one type-1 word can claim
-        (always, for the "pressure" strategy)?"""
-        return self.always_binding or not self._fits(
-            self.occupied + len(self.landings) + PRESSURE_MARGIN)
+        (always, for the "pressure" strategy)?  Asked once per cycle: nothing a pick
+        looks at changes the registers claimed."""
+        if self.binds is None:
+            self.binds = not self._fits(self.occupied + len(self.landings) + PRESSURE_MARGIN)
+        return self.binds
 
     def _net(self, word: list[int]) -> int:
-        """Registers claimed minus registers freed if `word` issued now."""
-        reads: dict[int, int] = {}
-        claimed = 0
-        for n in word:
-            claimed += self.kind[n] in VALUE_OPS
-            for a in self.operands[n]:
-                reads[a] = reads.get(a, 0) + 1
-        return claimed - sum(1 for a, k in reads.items() if self.readers_left[a] == k)
+        """Registers claimed minus registers freed if `word` (a word: at most two nodes)
+        issued now; an operand frees its register when every reader it has left is in
+        the word."""
+        left, operands, writes = self.readers_left, self.operands, self.writes
+        if not word:
+            return 0
+        if len(word) == 1:
+            n = word[0]
+            net = int(writes[n])
+            for a in operands[n]:
+                net -= left[a] == 1
+            return net
+        m, n = word
+        net = writes[m] + writes[n]
+        first, second = operands[m], operands[n]
+        for a in first:
+            net -= left[a] == (2 if a in second else 1)
+        for a in second:
+            net -= left[a] == 1 and a not in first
+        return net
 
     def _slack(self, word: list[int], t: int) -> int:
-        return self.aim - t - max(self.height[n] for n in word)
+        return self.aim - t - max([self.height[n] for n in word])
 
     def _balanced(self, word: list[int]) -> bool:
         """Does `word` shrink the larger of the remaining add and multiply counts?"""
@@ -493,19 +714,23 @@ class _ListScheduler:
     # ---------------------------------------------------------------- state changes
 
     def _advance_to(self, t: int) -> None:
-        while self.in_flight and self.in_flight[0][0] <= t:
-            self._make_ready(heapq.heappop(self.in_flight)[1])
-        while self.landings and self.landings[0] <= t:
-            heapq.heappop(self.landings)
+        in_flight, landings, releases = self.in_flight, self.landings, self.releases
+        while in_flight and in_flight[0][0] <= t:
+            self._make_ready(heapq.heappop(in_flight)[1])
+        while landings and landings[0] <= t:
+            heapq.heappop(landings)
             self.occupied += 1
-        while self.releases and self.releases[0] <= t:
-            heapq.heappop(self.releases)
+        while releases and releases[0] <= t:
+            heapq.heappop(releases)
             self.occupied -= 1
 
     def _make_ready(self, n: int) -> None:
         kind = self.kind[n]
-        key = (self.ready_at[n], n) if kind == "output" else self.rank(n)
-        heapq.heappush(self.ready[kind], (key, n))
+        key = (self.ready_at[n], n) if kind == "output" else self.rank[n]
+        if self.order:
+            bisect.insort(self.ready[kind], (key, n))
+        else:
+            heapq.heappush(self.ready[kind], (key, n))
 
     def _issue(self, n: int, t: int) -> None:
         kind = self.kind[n]
@@ -515,27 +740,33 @@ class _ListScheduler:
             self.furthest = max(self.furthest, self.position[n])
             while self.head < len(self.order) and self.order[self.head] in self.cycle:
                 self.head += 1
+            self.limit = None
+        left = self.readers_left
         for a in self.operands[n]:
-            self.readers_left[a] -= 1
-            if self.readers_left[a] == 0:
+            left[a] -= 1
+            if not left[a]:
                 self.occupied -= 1
-        if kind not in VALUE_OPS:
+        if not self.writes[n]:
             return
-        writes_at = t + self.machine.write_offset(kind)
+        writes_at = t + self.offset[n]
         if self.count_from_write:
             heapq.heappush(self.landings, writes_at)
         else:
             self.occupied += 1
-        self.landing[writes_at] += 1
-        self.last_landing = max(self.last_landing, writes_at)
-        if not self.readers[n]:
+        self.landing[writes_at] = self.landing.get(writes_at, 0) + 1
+        if writes_at > self.last_landing:
+            self.last_landing = writes_at
+        readers = self.readers[n]
+        if not readers:
             heapq.heappush(self.releases, writes_at + 1)
-        available = t + self.machine.latency(kind)
-        for u in self.readers[n]:
-            self.operands_left[u] -= 1
-            self.ready_at[u] = max(self.ready_at[u], available)
-            if self.operands_left[u] == 0:
-                heapq.heappush(self.in_flight, (self.ready_at[u], u))
+        available = t + self.latency[n]
+        operands_left, ready_at = self.operands_left, self.ready_at
+        for u in readers:
+            operands_left[u] -= 1
+            if ready_at[u] < available:
+                ready_at[u] = available
+            if not operands_left[u]:
+                heapq.heappush(self.in_flight, (ready_at[u], u))
 
 
 def tie_breaks(g: nx.DiGraph) -> tuple[dict[int, int], ...]:
@@ -578,14 +809,14 @@ def reference_order(g: nx.DiGraph) -> list[int]:
     return sorted((n for n in g.nodes if ir.op(g, n) != "const"), key=place)
 
 
-def reference_profile(g: nx.DiGraph) -> list[int]:
-    """Values live after each node of `reference_order`, run one node at a time (a value
-    nobody reads counted live to the end); its maximum is the reference order's pressure,
-    which the "window" strategy fits."""
+def reference_profile(g: nx.DiGraph, order: list[int] | None = None) -> list[int]:
+    """Values live after each node of `reference_order` (`order`, when known), run one
+    node at a time (a value nobody reads counted live to the end); its maximum is the
+    reference order's pressure, which the "window" strategy fits."""
     readers_left = {n: len(ir.users(g, n)) for n in g.nodes}
     live = 0
     profile = []
-    for n in reference_order(g):
+    for n in reference_order(g) if order is None else order:
         for a in set(ir.args(g, n)):
             if ir.op(g, a) != "const":
                 readers_left[a] -= 1
