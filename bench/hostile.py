@@ -211,8 +211,10 @@ CASES = [
     # merely large ordinary sources: these must compile
     Case("source: straight 1,000 statements (compiles)", ["compile", "s.apl", "-o", "s.bin"],
          (0,), write("s.apl", straight(1000))),
-    Case("source: chain of 600 locals (compiles)", ["compile", "c.apl", "-o", "c.bin"], (0,),
-         write("c.apl", chain(600))),
+    Case("source: chain of 600 locals (over the PM)", ["compile", "c.apl", "-o", "c.bin"],
+         (1,), write("c.apl", chain(600))),  # 600 dependent multiply-adds: 5993 cycles
+    Case("source: chain of 100 locals (compiles)", ["compile", "c.apl", "-o", "c.bin"], (0,),
+         write("c.apl", chain(100))),
 ]
 
 
