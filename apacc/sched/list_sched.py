@@ -591,7 +591,7 @@ class _ListScheduler:
                 most = net
             if best is None or net < best_net or net == best_net and entry < best_entry:
                 best, best_net, best_entry = n, net, entry
-        if best is None:
+        if best is None or most is None:  # both set by the first fitting candidate
             return None
         self._fits(claimed + most)
         return best if self._bus_free(best, word, t) else None
