@@ -22,7 +22,6 @@ from schedkit import (
     tree,
 )
 
-from apacc.compiler import solver_status
 from apacc.errors import ScheduleError
 from apacc.sched.cpsat import cpsat_schedule
 from apacc.sched.list_sched import list_schedule
@@ -135,6 +134,7 @@ def test_the_time_limit_holds_beside_cpu_bound_processes():
     assert elapsed <= 6.6
     assert s.length <= list_schedule(g).length
     check(g, allocate(g, s))
-    if s.status != "optimal":
-        assert s.cut_by_clock
-        assert solver_status(s) == f"{s.status}, cut by the wall clock"
+    # The search ends by its deterministic limit or by the clock, whichever comes first:
+    # when the busy processes leave it enough of the cores, the deterministic limit, so
+    # whether the clock cut it depends on the machine (it asserted the cut before, and
+    # failed on a less loaded machine); the bound on the wall time is what must hold.
