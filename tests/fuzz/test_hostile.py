@@ -403,3 +403,15 @@ def test_a_bin_whose_tick_block_repeats_10_12_times_is_a_located_error(tmp_path,
     assert code == 1
     assert err == (f"{binary}: error: the image's metadata 'blocks' repeats the tick block "
                    "1000000000000 times; the loop counter allows 0..65536\n")
+
+
+def test_a_chain_longer_than_the_pm_is_refused_before_scheduling(tmp_path, capsys):
+    """600 dependent multiply-adds need 5993 cycles (5987 by the chain bound): refused at
+    admission by its longest chain, not after the list scheduler has laid them all out."""
+    src = tmp_path / "c.apl"
+    src.write_text("input x, y\noutput w\na0 = x\n"
+                   + "".join(f"a{k} = a{k - 1} * y + x\n" for k in range(1, 600)) + "w = a599\n")
+    code, err = run(capsys, "compile", str(src))
+    assert code == 1
+    assert err == (f"{src}: error: the program needs at least 5987 words (its longest chain "
+                   "of dependent adds and multiplies takes 5987 cycles); the PM holds 1024\n")
