@@ -26,13 +26,42 @@ def test_compile_writes_a_loadable_program_and_stats(example, tmp_path, capsys):
     assert "eq8" in listing.read_text()  # each word annotated with its source equation
 
 
+# A program whose list schedule (35 cycles) is one above its bound and which CP-SAT
+# schedules in 34 and proves optimal well within its limit, so its result cannot depend on
+# how loaded the machine is.  (On the N-E example a 5 s CP-SAT search is cut by the wall
+# clock when the machine is busy, and a search the clock cut need not reproduce:
+# docs/scheduling.md, "CP-SAT model".)
+SMALL = """input x0, x1, x2, x3, x4
+output y, v
+t0 = x3 * x3 * x2
+t1 = t0 * x0 * x0
+t2 = t1 + x4 * x4
+t3 = t0 + x1 * x4
+t4 = t1 * x0 * x2
+t5 = t2 * t3 * x4
+t6 = t3 + t0 * t0
+t7 = t2 + t3 * x1
+y = t7 + t6
+v = t5 * t4
+"""
+
+
 @pytest.mark.slow
-def test_same_source_and_options_give_identical_bytes(example, tmp_path):
+@pytest.mark.parametrize("scheduler", ["list", "cpsat"])
+def test_same_source_and_options_give_identical_bytes(example, tmp_path, scheduler):
+    source = example
+    if scheduler == "cpsat":
+        source = tmp_path / "small.apl"
+        source.write_text(SMALL)
     paths = [tmp_path / "a.bin", tmp_path / "b.bin"]
+    stats = tmp_path / "s.json"
     for p in paths:
-        assert main(["compile", str(example), "-o", str(p), "--scheduler", "cpsat",
-                     "--time-limit", "5"]) == 0
+        assert main(["compile", str(source), "-o", str(p), "--scheduler", scheduler,
+                     "--time-limit", "5", "--stats-json", str(stats)]) == 0
     assert paths[0].read_bytes() == paths[1].read_bytes()
+    if scheduler == "cpsat":
+        s = json.loads(stats.read_text())
+        assert (s["schedule_cycles"], s["solver_status"]) == (34, "optimal")
 
 
 def test_emit_ir_and_passes(example, capsys):
