@@ -40,7 +40,7 @@ from __future__ import annotations
 import bisect
 import heapq
 from collections import Counter
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import networkx as nx
@@ -108,11 +108,13 @@ def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None 
     first, *others = tie_breaks(g)
     cycle, length = shortest_run(shape, value_budget, top, bounds.value, first)
     key = (length, shape.registers(cycle))
-    for tie in others:  # the shortest, then the fewest registers, then the first
+    variants = [(shape, tie) for tie in others]
+    variants += [(eager_reads(shape, extra), first) for extra in EAGER_READS]
+    for variant, tie in variants:  # the shortest, then the fewest registers, then the first
         if length <= bounds.value:
             break
         try:
-            run = shortest_run(shape, value_budget, top, bounds.value, tie)
+            run = shortest_run(variant, value_budget, top, bounds.value, tie)
         except ScheduleError:
             continue
         run_key = (run[1], shape.registers(run[0]))
@@ -121,6 +123,23 @@ def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None 
     status = "optimal" if length == bounds.value else "list"
     return Schedule(length=length, cycle=cycle, constants=constants, bounds=bounds,
                     scheduler="list", status=status, best_bound=bounds.value)
+
+
+EAGER_READS = (60, 120)
+"""The runs after the tie-break rankings: the first ranking with every input's height raised
+by this many cycles, so inputs are read that much sooner than their own chains ask.  An
+IB read takes a whole word, so the height rule puts off the read of an input whose readers
+are not yet urgent while both units are busy, and the chain behind it then ends the body
+late: with the full gain matrix of Eq. 13 every joint's acceleration waits for all the error
+terms (examples/capacity/puma560_full_host.apl: 369 cycles against a bound of 330; 343 at
++60, 332 at +120; stanford_full_chip 368 -> 349, its bound; panda_full_host 603 -> 583;
+examples/ne_torques.apl 264 -> 262, its bound, at +60)."""
+
+
+def eager_reads(shape: _Shape, extra: int) -> _Shape:
+    """`shape` with every input's height raised by `extra` cycles (`EAGER_READS`)."""
+    return replace(shape, height={n: h + extra if shape.kind[n] == "input" else h
+                                  for n, h in shape.height.items()})
 
 
 @dataclass(frozen=True)
