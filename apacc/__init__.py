@@ -9,16 +9,7 @@ __version__ = "0.1.0"
 
 __all__ = ["Program", "SimResult", "__version__", "compile", "load", "simulate"]
 
-_API = ("Program", "SimResult", "compile", "load", "simulate")
+from apacc.lazy import lazy_names  # noqa: E402 (after the version, which it does not need)
 
-
-def __getattr__(name: str):
-    if name in _API:
-        from apacc import api
-
-        return getattr(api, name)
-    raise AttributeError(f"module 'apacc' has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_API))
+__getattr__, __dir__ = lazy_names(__name__, dict.fromkeys(
+    ("Program", "SimResult", "compile", "load", "simulate"), "api"))

@@ -5,7 +5,7 @@
 is the model apacc.dynamics computes with.
 """
 
-import importlib
+from apacc.lazy import lazy_names
 
 _HOME = {"Description": "description", "Link": "description", "Payload": "description",
          "parse_description": "description", "builtin_names": "loader",
@@ -14,14 +14,6 @@ _HOME = {"Description": "description", "Link": "description", "Payload": "descri
 `embed` (a generated source's description line) and need not load the dynamics."""
 
 
-def __getattr__(name: str):
-    if name not in _HOME:
-        raise AttributeError(f"module 'apacc.robots' has no attribute {name!r}")
-    return getattr(importlib.import_module(f"apacc.robots.{_HOME[name]}"), name)
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_HOME))
-
+__getattr__, __dir__ = lazy_names(__name__, _HOME)
 
 __all__ = sorted(_HOME)

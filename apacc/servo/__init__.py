@@ -17,7 +17,7 @@ Modules, one job each:
 - plot           -- desired vs actual and the errors (optional matplotlib)
 """
 
-import importlib
+from apacc.lazy import lazy_names
 
 _HOME = {
     "LoopResult": "closed_loop", "format_loop_table": "closed_loop", "loop_report": "closed_loop",
@@ -31,14 +31,6 @@ _HOME = {
 compiler, which needs only `sincos` (apacc/ir/onchip.py), does not load the loop."""
 
 
-def __getattr__(name: str):
-    if name not in _HOME:
-        raise AttributeError(f"module 'apacc.servo' has no attribute {name!r}")
-    return getattr(importlib.import_module(f"apacc.servo.{_HOME[name]}"), name)
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_HOME))
-
+__getattr__, __dir__ = lazy_names(__name__, _HOME)
 
 __all__ = sorted(_HOME)
