@@ -7,26 +7,27 @@ family, written as an equation in docs/scheduling.md under the same name.  Regis
 modelled as a cumulative over live intervals; concrete registers are assigned afterwards
 (`apacc.sched.regalloc`).
 
+The search is a large neighbourhood search around the list schedule (`apacc.sched.lns`):
+on graphs of hundreds of operations the whole model, searched as one, found no shorter
+schedule in a minute, while solving one window of the schedule at a time does.
+
 Reproducibility: CP-SAT's own multi-threaded search depends on thread timing, so each of
-the `workers` searches is a single-threaded CP-SAT run of its own seed (`seed`,
-`seed + 1`, ...), and the runs go side by side on threads: every search follows the same
-path on every run.  Where it stops is decided by CP-SAT's deterministic time, not by the
-clock: `time_limit` seconds become `DETERMINISTIC_PER_SECOND * time_limit` deterministic
-units (the rate measured on this project's 2-core machine when unloaded), so the same
-input gives the same schedule, and the same `.bin`, wherever the searches reach that
-point within the time limit.  The limit itself is wall-clock time and holds: the whole
-call, list schedule and model building included, ends within `time_limit`, less a
-margin for the solver to react (`WALL_CLOCK_MARGIN`, `REACTION_SECONDS`); a search the
-clock cuts short (a loaded or slow machine) may not reproduce, and the result says so
-(`Schedule.cut_by_clock`).
+the `workers` searches is a single-threaded search of its own seed (`seed`, `seed + 1`,
+...), and the searches go side by side on threads: every search follows the same path on
+every run.  Where it stops is decided by deterministic counts, not by the clock
+(`apacc.sched.lns`), so the same input gives the same schedule, and the same `.bin`,
+wherever the searches reach that point within the time limit.  The limit itself is
+wall-clock time and holds: the whole call, list schedule and model building included,
+ends within `time_limit`, less a margin for the solver to react (`WALL_CLOCK_MARGIN`,
+`REACTION_SECONDS`); a search the clock cuts short (a loaded or slow machine) may not
+reproduce, and the result says so (`Schedule.cut_by_clock`).
 """
 
 from __future__ import annotations
 
-import math
 import time
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from typing import TextIO
 
 import networkx as nx
@@ -37,9 +38,9 @@ from apacc.machine import APAC, TYPE1_UNITS, TYPE2_UNITS, Machine
 from apacc.progress import timed
 from apacc.sched.bounds import earliest_cycles, heights
 from apacc.sched.list_sched import list_schedule
+from apacc.sched.lns import BUDGET_PER_SECOND, Found, neighbourhood_search
 from apacc.sched.schedule import Schedule
 
-DETERMINISTIC_PER_SECOND = 0.5
 WALL_CLOCK_MARGIN = 0.05
 """Fraction of the time limit kept back for CP-SAT to notice its deadline and return..."""
 REACTION_SECONDS = 0.3
@@ -65,65 +66,32 @@ def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None
     if start.length <= start.bounds.value:
         return replace(start, scheduler="cpsat", status="optimal",
                        best_bound=start.bounds.value)
-    model = _Model(g, machine, budget, start)
+
+    def build(horizon: int, cycle: dict[int, int]) -> _Model:
+        return _Model(g, machine, budget, replace(start, length=horizon, cycle=cycle))
+
+    def search(worker: int) -> Found:
+        found = neighbourhood_search(build, start.length, dict(start.cycle),
+                                     start.bounds.value, seed + worker,
+                                     BUDGET_PER_SECOND * time_limit, deadline, log, worker)
+        if found.cut and log is not None:
+            print(f"cpsat: worker {worker} stopped by the wall clock at the {time_limit:g} s "
+                  "limit: this result may not reproduce", file=log, flush=True)
+        return found
+
     with timed(time_limit, "CP-SAT", quiet=log is None), \
             ThreadPoolExecutor(max_workers=workers) as pool:
-        searches = list(pool.map(
-            lambda k: _search(model, seed + k, time_limit, deadline, log, k), range(workers)))
-    proven = max([start.bounds.value] + [s.bound for s in searches])
-    cut = any(s.cut for s in searches)
-    found = [(s.length, s.cycle) for s in searches
-             if s.length is not None and s.cycle is not None and s.length < start.length]
-    if not found:
+        searches = list(pool.map(search, range(workers)))
+    best = min(searches, key=lambda f: f.length)  # the lowest seed among equals
+    proven = best.length if any(f.proven for f in searches) else start.bounds.value
+    cut = any(f.cut for f in searches)
+    if best.length >= start.length:
         status = "optimal" if proven >= start.length else "list"
         return replace(start, scheduler="cpsat", status=status,
                        best_bound=min(proven, start.length), cut_by_clock=cut)
-    length, cycle = min(found, key=lambda f: f[0])
-    return replace(start, length=length, cycle=cycle, scheduler="cpsat",
-                   status="optimal" if proven >= length else "feasible",
-                   best_bound=min(proven, length), cut_by_clock=cut)
-
-
-@dataclass(frozen=True)
-class _Search:
-    """What one CP-SAT search found: its best length and cycles (None if it found no
-    solution) and the lower bound it proved."""
-
-    length: int | None
-    cycle: dict[int, int] | None
-    bound: int
-    cut: bool = False  # stopped by the wall clock before its deterministic limit
-
-
-def _search(model: _Model, seed: int, time_limit: float, deadline: float,
-            log: TextIO | None, worker: int) -> _Search:
-    solver = cp_model.CpSolver()
-    solver.parameters.num_workers = 1
-    solver.parameters.random_seed = seed
-    deterministic_limit = DETERMINISTIC_PER_SECOND * time_limit
-    solver.parameters.max_deterministic_time = deterministic_limit
-    left = deadline - time.monotonic()
-    if left <= 0:
-        return _Search(None, None, 0, cut=True)
-    solver.parameters.max_time_in_seconds = left
-    solver.parameters.infer_all_diffs = False
-    status = solver.solve(model.model, _Progress(model, worker, log))
-    cut = (status != cp_model.OPTIMAL
-           and solver.response_proto.deterministic_time < deterministic_limit
-           and time.monotonic() >= deadline - 0.01 * time_limit)
-    if cut and log is not None:
-        print(f"cpsat: worker {worker} stopped by the wall clock at the {time_limit:g} s "
-              "limit: this result may not reproduce", file=log, flush=True)
-    if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
-        return _Search(None, None, 0, cut)
-    length = int(solver.value(model.length))
-    bound = length if status == cp_model.OPTIMAL else _ceil(solver.best_objective_bound)
-    return _Search(length, {n: int(solver.value(s)) for n, s in model.start.items()}, bound,
-                   cut)
-
-
-def _ceil(x: float) -> int:
-    return math.ceil(x - 1e-6)
+    return replace(start, length=best.length, cycle=best.cycle, scheduler="cpsat",
+                   status="optimal" if proven >= best.length else "feasible",
+                   best_bound=min(proven, best.length), cut_by_clock=cut)
 
 
 class _Model:
@@ -136,7 +104,6 @@ class _Model:
         self.height = heights(g, machine)
         est = earliest_cycles(g, machine)
         self.horizon = horizon = upper.length
-        self.lower_bound = upper.bounds.value
         self.intervals: dict[tuple[int, int], cp_model.IntervalVar] = {}
         self.length = self.model.new_int_var(upper.bounds.value, horizon, "length")
         self.start = {n: self.model.new_int_var(est[n], horizon - self.height[n], f"s{n}")
@@ -146,6 +113,7 @@ class _Model:
         self._add_unit_capacity()
         self._add_word_types()
         self._add_input_bus()
+        self.hint = upper.cycle
         self._add_register_pressure(budget - len(upper.constants))
         self.model.minimize(self.length)
         for n, s in self.start.items():
@@ -182,16 +150,17 @@ class _Model:
             self.model.add_no_overlap([self.unit(n) for n in self.of(kind)])
 
     def _add_word_types(self) -> None:
-        """(W) The word-format rule of `apacc.machine.word_conflict`: cumulative, capacity
-        2, of the type-1 ops (adds and muls, demand 1) with the IB reads (demand 2); the
-        same with the OB writes."""
+        """(W) The word-format rule of `apacc.machine.word_conflict`: a type-1 op never
+        shares a word with a transfer, so NoOverlap of the one-cycle intervals of the
+        adds with the IB reads, of the muls with the IB reads, and the same with the OB
+        writes (with (U), exactly the rule; NoOverlap propagates it far faster than a
+        cumulative of demands 1 and 2 would)."""
         table = self.m.write_res
-        ops = self.of(*(k for k in ("add", "mul") if table[k].unit in TYPE1_UNITS))
-        for transfer in (k for k in ("input", "output") if table[k].unit in TYPE2_UNITS):
-            moves = self.of(transfer)
-            if ops and moves:
-                self.model.add_cumulative([self.unit(n) for n in ops + moves],
-                                          [1] * len(ops) + [2] * len(moves), 2)
+        for unit in (k for k in ("add", "mul") if table[k].unit in TYPE1_UNITS):
+            for transfer in (k for k in ("input", "output") if table[k].unit in TYPE2_UNITS):
+                ops, moves = self.of(unit), self.of(transfer)
+                if ops and moves:
+                    self.model.add_no_overlap([self.unit(n) for n in ops + moves])
 
     def _add_input_bus(self) -> None:
         """(B) Cumulative, capacity rf_writes_per_cycle, of the one-cycle write intervals
@@ -213,29 +182,14 @@ class _Model:
             written = self.start[n] + self.m.write_offset(self.kind[n])
             readers = ir.users(self.g, n)
             end = self.model.new_int_var(0, self.horizon + 1, f"e{n}")
+            at = self.hint[n] + self.m.write_offset(self.kind[n])
+            last = max((self.hint[u] for u in readers), default=at + 1)
             if readers:
                 self.model.add_max_equality(end, [self.start[u] for u in readers])
             else:
                 self.model.add(end == written + 1)
             size = self.model.new_int_var(1, self.horizon + 1, f"l{n}")
+            self.model.add_hint(end, last)
+            self.model.add_hint(size, last - at)  # the hint is complete: CP-SAT starts from it
             live.append(self.model.new_interval_var(written, size, end, f"live{n}"))
         self.model.add_cumulative(live, [1] * len(live), capacity)
-
-
-class _Progress(cp_model.CpSolverSolutionCallback):
-    """Prints objective, bound and gap on each improving solution of one search."""
-
-    def __init__(self, model: _Model, worker: int, log: TextIO | None):
-        super().__init__()
-        self.model, self.worker, self.log = model, worker, log
-        self.began = time.monotonic()
-
-    def on_solution_callback(self) -> None:
-        if self.log is None:
-            return
-        objective = int(self.value(self.model.length))
-        bound = max(self.model.lower_bound, _ceil(self.best_objective_bound))
-        gap = (objective - bound) / objective
-        print(f"cpsat: worker {self.worker} {time.monotonic() - self.began:7.2f} s  "
-              f"length {objective}  bound {bound}  gap {100 * gap:.1f} %",
-              file=self.log, flush=True)

@@ -1,0 +1,78 @@
+"""The large neighbourhood search of the CP-SAT scheduler (apacc/sched/lns.py): what a
+neighbourhood keeps and frees, that windows narrower than the body find shorter valid
+schedules, reproducibly, that the whole model proves its optimum, and the budget."""
+
+import time
+from dataclasses import replace
+
+import pytest
+from ortools.sat.python import cp_model
+from schedkit import allocate, check, random_graph
+
+from apacc.ir import graph as ir
+from apacc.machine import APAC
+from apacc.sched import lns
+from apacc.sched.cpsat import _Model
+from apacc.sched.list_sched import list_schedule
+
+
+def builder(g, start):
+    return lambda horizon, cycle: _Model(g, APAC, APAC.registers,
+                                         replace(start, length=horizon, cycle=cycle))
+
+
+def improvable():
+    """80 ops whose list schedule (57) a search of 20-cycle windows shortens to 56."""
+    g = random_graph(8, ops=80, inputs=8, outputs=3)
+    return g, list_schedule(g)
+
+
+def test_a_neighbourhood_keeps_the_prefix_and_the_order_after_its_window():
+    g, s = improvable()
+    m = builder(g, s)(s.length, s.cycle)
+    a, b = 15, 30
+    assert not lns._restrict(m, s.cycle, a, b)
+    solver = cp_model.CpSolver()
+    solver.parameters.num_workers = 1
+    assert solver.solve(m.model) == cp_model.OPTIMAL
+    new = {n: solver.value(v) for n, v in m.start.items()}
+    assert all(new[n] == t for n, t in s.cycle.items() if t < a)
+    for kind in lns.UNIT_KINDS:
+        after = sorted((t, n) for n, t in s.cycle.items() if t >= b and ir.op(g, n) == kind)
+        assert [new[n] for _, n in after] == sorted(new[n] for _, n in after)
+        assert len({new[n] for _, n in after}) == len(after)
+
+
+def test_windows_narrower_than_the_body_find_a_shorter_valid_schedule(monkeypatch):
+    monkeypatch.setattr(lns, "WINDOW", 20)
+    g, s = improvable()
+    runs = [lns.neighbourhood_search(builder(g, s), s.length, dict(s.cycle), s.bounds.value,
+                                     0, 0.2, time.monotonic() + 60) for _ in range(2)]
+    first = runs[0]
+    assert (s.length, first.length, first.proven, first.cut) == (57, 56, False, False)
+    assert runs[1] == first  # the same path on every run
+    check(g, allocate(g, replace(s, length=first.length, cycle=first.cycle)))
+
+
+def test_the_whole_model_solved_proves_the_optimum():
+    g = random_graph(7, ops=30, inputs=5, outputs=3, locality=10)  # list 40, optimum 39
+    s = list_schedule(g)
+    found = lns.neighbourhood_search(builder(g, s), s.length, dict(s.cycle), s.bounds.value,
+                                     0, 1.0, time.monotonic() + 60)
+    assert (s.length, found.length, found.proven) == (40, 39, True)
+
+
+@pytest.mark.parametrize("budget", [0.0, -1.0])
+def test_no_budget_keeps_the_start(budget):
+    g, s = improvable()
+    found = lns.neighbourhood_search(builder(g, s), s.length, dict(s.cycle), s.bounds.value,
+                                     0, budget, time.monotonic() + 60)
+    assert (found.length, found.cycle, found.proven, found.cut) == (
+        s.length, s.cycle, False, False)
+
+
+def test_a_passed_deadline_says_the_clock_cut_the_search():
+    g, s = improvable()
+    found = lns.neighbourhood_search(builder(g, s), s.length, dict(s.cycle), s.bounds.value,
+                                     0, 1.0, time.monotonic() - 1)
+    assert (found.length, found.cut) == (s.length, True)
