@@ -25,7 +25,9 @@ reproduce, and the result says so (`Schedule.cut_by_clock`).
 
 from __future__ import annotations
 
+import copy
 import time
+from collections.abc import Mapping
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import replace
 from typing import TextIO
@@ -67,10 +69,16 @@ def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None
         return replace(start, scheduler="cpsat", status="optimal",
                        best_bound=start.bounds.value)
 
-    def build(horizon: int, cycle: dict[int, int]) -> _Model:
-        return _Model(g, machine, budget, replace(start, length=horizon, cycle=cycle))
-
     def search(worker: int) -> Found:
+        models: dict[int, _Model] = {}  # the whole model of the current horizon
+
+        def build(horizon: int, cycle: dict[int, int]) -> _Model:
+            if horizon not in models:
+                models.clear()
+                models[horizon] = _Model(g, machine, budget,
+                                         replace(start, length=horizon, cycle=cycle))
+            return models[horizon].hinted(cycle)
+
         found = neighbourhood_search(build, start.length, dict(start.cycle),
                                      start.bounds.value, seed + worker,
                                      BUDGET_PER_SECOND * time_limit, deadline, log, worker)
@@ -113,12 +121,36 @@ class _Model:
         self._add_unit_capacity()
         self._add_word_types()
         self._add_input_bus()
-        self.hint = upper.cycle
+        self.live: list[tuple[int, cp_model.IntVar, cp_model.IntVar]] = []  # (n, end, size)
         self._add_register_pressure(budget - len(upper.constants))
         self.model.minimize(self.length)
+        self._hint(upper.cycle)
+
+    def _hint(self, cycle: Mapping[int, int]) -> None:
+        """Hints every variable from the valid schedule `cycle`: a complete hint, so CP-SAT
+        starts from that schedule."""
+        self.model.clear_hints()
         for n, s in self.start.items():
-            self.model.add_hint(s, upper.cycle[n])
-        self.model.add_hint(self.length, upper.length)
+            self.model.add_hint(s, cycle[n])
+        self.model.add_hint(self.length, max(cycle[n] + self.height[n] for n in cycle))
+        for n, end, size in self.live:
+            at = cycle[n] + self.m.write_offset(self.kind[n])
+            last = max((cycle[u] for u in ir.users(self.g, n)), default=at + 1)
+            self.model.add_hint(end, last)
+            self.model.add_hint(size, last - at)
+
+    def hinted(self, cycle: dict[int, int]) -> _Model:
+        """A copy of this model (CP-SAT's `clone`, far cheaper than building it again),
+        hinted with `cycle`, to which a neighbourhood's constraints can be added."""
+        other = copy.copy(self)
+        other.model = self.model.clone()
+        by_index = other.model.get_int_var_from_proto_index
+        other.start = {n: by_index(v.index) for n, v in self.start.items()}
+        other.length = by_index(self.length.index)
+        other.live = [(n, by_index(e.index), by_index(z.index)) for n, e, z in self.live]
+        other.intervals = {}
+        other._hint(cycle)
+        return other
 
     def of(self, *kinds: str) -> list[int]:
         return [n for n in sorted(self.kind) if self.kind[n] in kinds]
@@ -182,14 +214,11 @@ class _Model:
             written = self.start[n] + self.m.write_offset(self.kind[n])
             readers = ir.users(self.g, n)
             end = self.model.new_int_var(0, self.horizon + 1, f"e{n}")
-            at = self.hint[n] + self.m.write_offset(self.kind[n])
-            last = max((self.hint[u] for u in readers), default=at + 1)
             if readers:
                 self.model.add_max_equality(end, [self.start[u] for u in readers])
             else:
                 self.model.add(end == written + 1)
             size = self.model.new_int_var(1, self.horizon + 1, f"l{n}")
-            self.model.add_hint(end, last)
-            self.model.add_hint(size, last - at)  # the hint is complete: CP-SAT starts from it
+            self.live.append((n, end, size))
             live.append(self.model.new_interval_var(written, size, end, f"live{n}"))
         self.model.add_cumulative(live, [1] * len(live), capacity)

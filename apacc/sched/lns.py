@@ -115,8 +115,10 @@ def neighbourhood_search(build: Callable[[int, dict[int, int]], Model], length: 
             if status == cp_model.OPTIMAL and found == length:
                 width = min(width + WINDOW_STEP, length)
             length, cycle = found, _cycles(solver, m)
-        if status != cp_model.OPTIMAL:
+        if status == cp_model.FEASIBLE:
             width = max(WINDOW_MIN, width - WINDOW_STEP)
+        elif status != cp_model.OPTIMAL:  # not even the hint within the limit: far too wide
+            width = max(WINDOW_MIN, width // 2)
     cut = spent < budget and length > lower
     return Found(length, cycle, False, cut)
 
