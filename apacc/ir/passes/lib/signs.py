@@ -22,6 +22,7 @@ import networkx as nx
 
 from apacc.ir import graph as ir
 from apacc.ir.passes.lib.rewrite import copy_leaf, fresh_graph, is_const, remove_dead, use_count
+from apacc.ir.passes.lib.sat import Model
 
 
 def strip_negs(g: nx.DiGraph, n: int, sign: int = 1) -> tuple[int, int]:
@@ -252,20 +253,43 @@ class Polarity:
         remove_dead(h)
         return h
 
-    def solve_exact(self, time_limit: float, seed: int = 0) -> bool:
+    def solve_exact(self, time_limit: float, seed: int = 0, lean: bool = True) -> bool:
         """Improve the choice with CP-SAT: booleans p_v and need_a, for every add slot
         need_a >= p_v xor p_a xor s (linearised), for every output slot
         need_a >= p_a xor s, for every mul p_v + p_a + p_b + s = 2k + t and
         need_a + need_b >= t (constants need nothing), minimising the sum of need_a.  The
         current choice is the hint, so the result is never worse.  One worker, a fixed
-        seed and a deterministic time limit make it reproducible.  Returns whether the
-        cost dropped."""
-        from ortools.sat.python import cp_model
+        seed and a deterministic time limit make it reproducible; the model is built on
+        OR-Tools' core (`apacc.ir.passes.lib.sat`; `lean` False: on `cp_model`, the same
+        proto).  Returns whether the cost dropped."""
+        model, p, need = self.exact_model(lean)
+        values = model.solve([*p.values(), *need.values()], seed=seed, time_limit=time_limit)
+        if values is None:
+            return False
+        value = dict(zip([*(("p", n) for n in p), *(("need", n) for n in need)], values,
+                         strict=True))
+        before = self.cost()
+        old_flip, old_choice = dict(self.flip), dict(self.choice)
+        for n in p:
+            self.flip[n] = value["p", n]
+        for n in self.choice:
+            for i, (a, _) in enumerate(self.operands[n]):
+                if a in need and value["need", a]:
+                    self.choice[n] = i
+        self.recount()
+        if self.cost() < before:
+            return True
+        self.flip, self.choice = old_flip, old_choice
+        self.recount()
+        return False
 
+    def exact_model(self, lean: bool = True) -> tuple[Model, dict, dict]:
+        """The CP-SAT model `solve_exact` solves, hinted with the current choice, and its
+        variables p_v and need_a (dicts by node)."""
         g = self.g
-        model = cp_model.CpModel()
-        p = {n: model.new_bool_var(f"p{n}") for n in self.flip}
-        need = {n: model.new_bool_var(f"need{n}") for n in self.nodes
+        model = Model(lean)
+        p = {n: model.bool_var(f"p{n}") for n in self.flip}
+        need = {n: model.bool_var(f"need{n}") for n in self.nodes
                 if ir.op(g, n) in ("add", "mul", "input")}
 
         def sign(n: int):
@@ -286,32 +310,12 @@ class Polarity:
                         model.add(need[a] >= 1 - pv - sign(a))
                         model.add(need[a] >= pv + sign(a) - 1)
             elif kind == "mul" and all(a in need for a, _ in ops):
-                t = model.new_bool_var(f"t{v}")
-                k = model.new_int_var(0, 2, f"k{v}")
+                t = model.bool_var(f"t{v}")
+                k = model.int_var(0, 2, f"k{v}")
                 parity = sum(1 for _, s in ops if s < 0) % 2
                 model.add(sign(v) + sum(sign(a) for a, _ in ops) + parity == 2 * k + t)
                 model.add(sum(need[a] for a, _ in ops) >= t)
         model.minimize(sum(need.values()))
         for n, var in p.items():
-            model.add_hint(var, self.flip[n])
-        solver = cp_model.CpSolver()
-        solver.parameters.num_workers = 1
-        solver.parameters.random_seed = seed
-        solver.parameters.max_deterministic_time = time_limit
-        status = solver.solve(model)
-        if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
-            return False
-        before = self.cost()
-        old_flip, old_choice = dict(self.flip), dict(self.choice)
-        for n, var in p.items():
-            self.flip[n] = solver.value(var)
-        for n in self.choice:
-            for i, (a, _) in enumerate(self.operands[n]):
-                if a in need and solver.value(need[a]):
-                    self.choice[n] = i
-        self.recount()
-        if self.cost() < before:
-            return True
-        self.flip, self.choice = old_flip, old_choice
-        self.recount()
-        return False
+            model.hint(var, self.flip[n])
+        return model, p, need
