@@ -65,15 +65,21 @@ def choose_signs(g: nx.DiGraph, exact_time: float = 0.0) -> nx.DiGraph:
 class Polarity:
     """The sign problem of a graph g: for each reader, its operands (negs stripped, with
     the sign of the edge), the current choice, and how many readers want each value's
-    negation."""
+    negation.  `flip` holds every node's p_v (0 for the nodes not in `flippable`, the adds
+    and muls); `_bits` the operands with their edge signs as 0/1, for the hot loops."""
 
     def __init__(self, g: nx.DiGraph) -> None:
         self.g = g
         self.nodes = [n for n in ir.topological(g) if ir.op(g, n) != "neg"]
         self.kind = {n: ir.op(g, n) for n in self.nodes}
         self.constant = {n for n in self.nodes if self.kind[n] == "const"}
-        self.flip = {n: 0 for n in self.nodes if self.kind[n] in ("add", "mul")}
+        self.flippable = {n: None for n in self.nodes if self.kind[n] in ("add", "mul")}
+        self.flip = dict.fromkeys(self.nodes, 0)
         self.operands = {n: [strip_negs(g, a) for a in ir.args(g, n)] for n in self.nodes}
+        self._bits = {n: tuple((a, int(s < 0)) for a, s in ops)
+                      for n, ops in self.operands.items()}
+        self._touched: dict[tuple[int, ...], list[int]] = {}
+        self._regions: dict[int, list[int]] = {}
         self.readers: dict[int, list[int]] = defaultdict(list)
         for n in self.nodes:
             for a, _ in self.operands[n]:
@@ -95,21 +101,32 @@ class Polarity:
         return 1 if b in self.constant and a not in self.constant else 0
 
     def _slots(self, n: int) -> list[int]:
-        """The operand positions whose value reader n wants negated under the choice."""
-        kind = self.kind[n]
-        ops = self.operands[n]
+        """The operand positions whose value reader n wants negated under the choice: of
+        an add or an output (whose p is 0), each operand a read with edge sign s where
+        p_n xor p_a xor s; of a mul, the chosen one if p_n xor p_a xor p_b xor s_a xor s_b."""
         flip = self.flip
-        if kind == "add":
-            pn = flip[n]
-            return [i for i, (a, s) in enumerate(ops) if pn ^ flip.get(a, 0) ^ (s < 0)]
-        if kind == "output":
-            return [i for i, (a, s) in enumerate(ops) if flip.get(a, 0) ^ (s < 0)]
-        if kind == "mul":
-            t = flip[n]
-            for a, s in ops:
-                t ^= flip.get(a, 0) ^ (s < 0)
-            return [self.choice[n]] if t else []
-        return []
+        pn = flip[n]
+        if n in self.choice:
+            (a, sa), (b, sb) = self._bits[n]
+            return [self.choice[n]] if pn ^ flip[a] ^ flip[b] ^ sa ^ sb else []
+        return [i for i, (a, s) in enumerate(self._bits[n]) if pn ^ flip[a] ^ s]
+
+    def _wanted(self, readers: list[int]) -> dict[int, int]:
+        """Value -> how many slots of `readers` want it negated (`_slots`, counted)."""
+        count: dict[int, int] = {}
+        flip, choice, bits = self.flip, self.choice, self._bits
+        for r in readers:
+            pr = flip[r]
+            if r in choice:
+                (a, sa), (b, sb) = ops = bits[r]
+                if pr ^ flip[a] ^ flip[b] ^ sa ^ sb:
+                    a = ops[choice[r]][0]
+                    count[a] = count.get(a, 0) + 1
+                continue
+            for a, s in bits[r]:
+                if pr ^ flip[a] ^ s:
+                    count[a] = count.get(a, 0) + 1
+        return count
 
     def _count(self, n: int, step: int) -> None:
         for i in self._slots(n):
@@ -123,33 +140,30 @@ class Polarity:
         """Apply change() (it flips something of `nodes`); keep it if the cost drops,
         else undo it.  Only the readers of `nodes` and they themselves change slots, so
         only their operands' wants move: counted before and after the change, the cost
-        over those operands is compared without touching `wants` unless kept."""
-        touched = list(dict.fromkeys(r for n in nodes for r in (n, *self.readers.get(n, []))))
-        operands = self.operands
-
-        def wanted() -> dict[int, int]:
-            count: dict[int, int] = {}
-            for r in touched:
-                for i in self._slots(r):
-                    a = operands[r][i][0]
-                    count[a] = count.get(a, 0) + 1
-            return count
-
-        before = wanted()
+        over the operands whose count moved is compared without touching `wants` unless
+        kept."""
+        key = tuple(nodes)
+        touched = self._touched.get(key)
+        if touched is None:
+            readers = self.readers
+            touched = self._touched[key] = list(dict.fromkeys(
+                r for n in nodes for r in (n, *readers.get(n, ()))))
+        before = self._wanted(touched)
         change()
-        after = wanted()
-        watch = {a for r in touched for a, _ in operands[r]} | set(nodes)
+        after = self._wanted(touched)
         wants, constant = self.wants, self.constant
-        old = new = 0
-        for a in watch:
-            if a in constant:
-                continue
-            w = wants[a]
-            old += w > 0
-            new += w - before.get(a, 0) + after.get(a, 0) > 0
-        if new < old:
-            for a in before.keys() | after.keys():
-                wants[a] += after.get(a, 0) - before.get(a, 0)
+        moved = []
+        gain = 0
+        for a in before.keys() | after.keys():
+            step = after.get(a, 0) - before.get(a, 0)
+            if step:
+                moved.append((a, step))
+                if a not in constant:
+                    w = wants[a]
+                    gain += (w > 0) - (w + step > 0)
+        if gain > 0:
+            for a, step in moved:
+                wants[a] += step
             return True
         change()  # every change is its own inverse
         return False
@@ -167,12 +181,15 @@ class Polarity:
 
     def _region(self, v: int) -> list[int]:
         """v and the readers whose sign follows it for free: a mul reading a flipped node
-        flips too, and so does an add all of whose non-constant operands flipped."""
-        region = [v]
+        flips too, and so does an add all of whose non-constant operands flipped.  It
+        depends on the graph only, so it is kept per v."""
+        if v in self._regions:
+            return self._regions[v]
+        region = self._regions[v] = [v]
         inside = {v}
         for n in region:
             for u in self.readers.get(n, []):
-                if u in inside or u not in self.flip:
+                if u in inside or u not in self.flippable:
                     continue
                 ops = [a for a, _ in self.operands[u] if a not in self.constant]
                 if self.kind[u] == "mul" or all(a in inside for a in ops):
@@ -188,7 +205,7 @@ class Polarity:
         decided = set()
         for v in reversed(self.nodes):
             decided.add(v)
-            if v not in self.flip:
+            if v not in self.flippable:
                 continue
             wish = [0, 0]
             for u in self.readers.get(v, []):
@@ -203,7 +220,7 @@ class Polarity:
                     other = b if a == v else a
                     if a == b or other in self.constant or (first and other not in decided):
                         continue
-                    wish[self.flip[u] ^ self.flip.get(other, 0) ^ (sa < 0) ^ (sb < 0)] += 1
+                    wish[self.flip[u] ^ self.flip[other] ^ (sa < 0) ^ (sb < 0)] += 1
             self.flip[v] = 1 if wish[1] > wish[0] else 0
         self.recount()
 
@@ -213,7 +230,7 @@ class Polarity:
         for _ in range(rounds):
             changed = False
             for n in self.nodes:
-                if n in self.flip:
+                if n in self.flippable:
                     changed |= (self._attempt([n], self._flip_all([n]))
                                 or self._attempt(region := self._region(n),
                                                  self._flip_all(region)))
@@ -288,7 +305,7 @@ class Polarity:
         variables p_v and need_a (dicts by node)."""
         g = self.g
         model = Model(lean)
-        p = {n: model.bool_var(f"p{n}") for n in self.flip}
+        p = {n: model.bool_var(f"p{n}") for n in self.flippable}
         need = {n: model.bool_var(f"need{n}") for n in self.nodes
                 if ir.op(g, n) in ("add", "mul", "input")}
 
