@@ -213,4 +213,21 @@ def check(g: nx.DiGraph) -> None:
             if d["name"] in names:
                 raise ValueError("two outputs share a name")
             names.add(d["name"])
-    topological(g)  # ValueError on a cycle
+    _acyclic(pred, succ)
+
+
+def _acyclic(pred: dict, succ: dict) -> None:
+    """ValueError unless the graph is a DAG: Kahn's algorithm without `topological`'s
+    heap, as only whether every node comes out matters."""
+    waiting = {n: len(p) for n, p in pred.items() if p}
+    ready = [n for n, p in pred.items() if not p]
+    while ready:
+        for u in succ[ready.pop()]:
+            left = waiting[u] - 1
+            if left:
+                waiting[u] = left
+            else:
+                del waiting[u]
+                ready.append(u)
+    if waiting:
+        raise ValueError("the graph has a cycle")

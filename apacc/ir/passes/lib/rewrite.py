@@ -58,8 +58,9 @@ def cost(g: nx.DiGraph, nodes: Iterable[int], neg_weight: float = 1.0) -> tuple[
     leaves signs to the negation pass after it charges them `neg_weight` instead."""
     mu = 0.0
     au = 0
+    data = g.__dict__["_node"]
     for n in nodes:
-        kind = g.nodes[n]["op"]
+        kind = data[n]["op"]
         mu += 1.0 if kind == "mul" else neg_weight if kind == "neg" else 0.0
         au += kind == "add"
     return mu, au
@@ -178,7 +179,10 @@ def dead_from(g: nx.DiGraph, roots: Iterable[int]) -> list[int]:
     seen = set()
     while stack:
         n = stack.pop()
-        if n in seen or nodes[n]["op"] in KEPT:
+        if n in seen:
+            continue
+        d = nodes[n]
+        if d["op"] in KEPT:
             continue
         left = readers.get(n)
         if left is None:
@@ -187,7 +191,10 @@ def dead_from(g: nx.DiGraph, roots: Iterable[int]) -> list[int]:
             continue
         seen.add(n)
         dead.append(n)
-        for a in set(nodes[n]["args"]):
+        args = d["args"]
+        for i, a in enumerate(args):
+            if a in args[:i]:  # x + x: one edge
+                continue
             left = readers.get(a)
             readers[a] = (len(succ[a]) if left is None else left) - 1
             stack.append(a)
@@ -198,7 +205,8 @@ def remove_dead(g: nx.DiGraph, roots: Iterable[int] | None = None) -> int:
     """Remove the nodes `dead_from(roots)` (all unread nodes when roots is None); return
     how many were removed."""
     if roots is None:
-        roots = [n for n in g.nodes if g.out_degree(n) == 0]
+        succ = g.__dict__["_succ"]
+        roots = [n for n in g.__dict__["_node"] if not succ[n]]
     dead = dead_from(g, roots)
     g.remove_nodes_from(dead)
     return len(dead)

@@ -12,19 +12,19 @@ added in float64.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import networkx as nx
 
 from apacc.ir import graph as ir
 from apacc.ir.passes.lib.rewrite import Rewriter, is_const, known, use_count
-from apacc.ir.passes.lib.signs import sole_path, strip_negs
+from apacc.ir.passes.lib.signs import strip_negs
 
 
-@dataclass(frozen=True)
-class Leaf:
+class Leaf(NamedTuple):
     """One signed operand of a flattened sum; `exclusive` when every node between it and
-    the sum's root (the leaf included) has that path as its only use."""
+    the sum's root (the leaf included) has that path as its only use.  (A named tuple:
+    the passes make them by the thousand, a frozen dataclass costs three times as much.)"""
 
     node: int
     sign: int
@@ -44,17 +44,29 @@ def is_interior_add(g: nx.DiGraph, n: int) -> bool:
 
 
 def sum_leaves(g: nx.DiGraph, root: int) -> list[Leaf]:
-    """The signed leaves of the sum rooted at add `root`, left to right."""
+    """The signed leaves of the sum rooted at add `root`, left to right (each operand seen
+    through its negs, `strip_negs`, and exclusive when `sole_path`; both walks are made
+    here at once, on networkx's dicts, as this is the passes' innermost loop)."""
     leaves: list[Leaf] = []
+    nodes, succ = g.__dict__["_node"], g.__dict__["_succ"]
 
     def walk(n: int, sign: int) -> None:
-        for a in ir.args(g, n):
-            x, s = strip_negs(g, a, sign)
-            path_exclusive = sole_path(g, a)
-            if ir.op(g, x) == "add" and path_exclusive:
+        for x in nodes[n]["args"]:
+            s = sign
+            exclusive = True
+            while True:
+                if exclusive:
+                    readers = succ[x]  # one use: one reader, reading x in one slot
+                    exclusive = len(readers) == 1 and nodes[next(iter(readers))][
+                        "args"].count(x) == 1
+                d = nodes[x]
+                if d["op"] != "neg":
+                    break
+                x, s = d["args"][0], -s
+            if exclusive and d["op"] == "add":
                 walk(x, s)
             else:
-                leaves.append(Leaf(x, s, path_exclusive))
+                leaves.append(Leaf(x, s, exclusive))
 
     walk(root, 1)
     return leaves
@@ -68,19 +80,23 @@ def product_factors(g: nx.DiGraph, n: int, through_scaled: bool,
     inputs and constants (x*0.5, c[i]*cos(alpha[i]) read elsewhere too)."""
     coef = 1.0
     factors: list[int] = []
+    nodes = g.__dict__["_node"]
 
     def walk(m: int, top: bool) -> None:
         nonlocal coef
-        m, s = strip_negs(g, m)
-        coef *= s
-        v = known(g, m)
-        if v is not None:
-            coef *= v
+        d = nodes[m]
+        while d["op"] == "neg":  # strip_negs
+            m = d["args"][0]
+            d = nodes[m]
+            coef = -coef
+        kind = d["op"]
+        if kind == "const" and not d["opaque"]:  # known(g, m)
+            coef *= d["value"]
             return
-        if ir.op(g, m) == "mul" and (top or use_count(g, m) == 1 or m in dissolve or (
+        if kind == "mul" and (top or use_count(g, m) == 1 or m in dissolve or (
                 through_scaled and (_primitive(g, m) or any(
-                    known(g, a) is not None for a in ir.args(g, m))))):
-            for a in ir.args(g, m):
+                    known(g, a) is not None for a in d["args"])))):
+            for a in d["args"]:
                 walk(a, False)
             return
         factors.append(m)
