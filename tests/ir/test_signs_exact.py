@@ -59,3 +59,44 @@ def test_the_exact_signs_do_not_import_pandas():
     done = subprocess.run([sys.executable, "-c", code], cwd=Path(__file__).parent,
                           capture_output=True, text=True, check=True)
     assert done.stdout.split() == ["22", "False"]
+
+
+def full_cost(p):
+    p.recount()
+    return p.cost()
+
+
+def reference_descent(p):
+    """`Polarity.improve` written plainly: every move tried, in node order, the cost
+    recounted from scratch, until a round changes nothing."""
+    def attempt(change):
+        before = full_cost(p)
+        change()
+        if full_cost(p) < before:
+            return True
+        change()
+        return False
+
+    changed = True
+    while changed:
+        changed = False
+        for n in p.nodes:
+            if n in p.flippable:
+                changed |= (attempt(p._flip_all([n]))
+                            or attempt(p._flip_all(p._region(n))))
+            if n in p.choice:
+                changed |= attempt(p._swap_choice(n))
+    full_cost(p)
+
+
+@settings(max_examples=60, deadline=None)
+@given(random_dags(max_ops=60))
+def test_the_descent_is_the_plain_descent(g):
+    # the descent counts only what a move touches: the same moves as recounting all
+    fast, plain = Polarity(g), Polarity(g)
+    for p in (fast, plain):
+        p.backward()
+        p.backward(first=False)
+    fast.improve()
+    reference_descent(plain)
+    assert (fast.flip, fast.choice, fast.cost()) == (plain.flip, plain.choice, plain.cost())
