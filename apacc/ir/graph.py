@@ -105,6 +105,11 @@ def _changed(g: nx.DiGraph) -> None:
 # read through `g.__dict__` because networkx's type stubs leave these attributes out.
 
 
+def data(g: nx.DiGraph, n: int) -> dict:
+    """Node n's attribute dict (what `g.nodes[n]` gives, without building the view)."""
+    return g.__dict__["_node"][n]
+
+
 def op(g: nx.DiGraph, n: int) -> str:
     return g.__dict__["_node"][n]["op"]
 
@@ -205,7 +210,8 @@ def check(g: nx.DiGraph) -> None:
         kind, operands = d["op"], d["args"]
         if kind not in ARITY or len(operands) != ARITY[kind]:
             raise ValueError(f"node {n}: bad op or arity")
-        if pred[n].keys() != set(operands):
+        edges = pred[n]
+        if len(edges) != len(set(operands)) or any(a not in edges for a in operands):
             raise ValueError(f"node {n}: edges do not match args")
         if kind == "output":
             if succ[n]:

@@ -66,7 +66,7 @@ class TreeHeightReduction:
                 continue
             mark = len(rw.created)
             new, ready = self._huffman(rw, kind, leaves, t, latency(machine, kind),
-                                       g.nodes[n]["span"])
+                                       ir.data(g, n)["span"])
             if ready < t[n]:
                 ir.replace_uses(g, n, new)
                 remove_dead(g, [n])

@@ -35,7 +35,7 @@ class CommonSubexpressions:
 
     @staticmethod
     def _key(g: nx.DiGraph, n: int) -> tuple | None:
-        d = g.nodes[n]
+        d = ir.data(g, n)
         if d["op"] == "output":
             return None
         if d["op"] == "input":

@@ -30,7 +30,7 @@ class DoubleToAdd:
             x = a if known(g, b) == 2.0 else b if known(g, a) == 2.0 else None
             if x is None:
                 continue
-            new = rw.add(x, x, g.nodes[n]["span"])
+            new = rw.add(x, x, ir.data(g, n)["span"])
             ir.replace_uses(g, n, new)
             mu, au = mu - 1, au + (new in rw.created)
         remove_dead(g)

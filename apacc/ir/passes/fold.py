@@ -37,6 +37,6 @@ class ConstantFold:
             result = _EVAL[kind](*values)
             if not math.isfinite(result):
                 continue
-            ir.replace_uses(g, n, rw.const(result, span=g.nodes[n]["span"]))
+            ir.replace_uses(g, n, rw.const(result, span=ir.data(g, n)["span"]))
         remove_dead(g)
         return g

@@ -96,7 +96,7 @@ def _products(g: nx.DiGraph) -> dict[frozenset[int], list[tuple[Slot, int, int, 
 
 def _angle_factor(g: nx.DiGraph, n: int) -> bool:
     """A factor a rotation may be found in: not a known constant, not a cut input."""
-    return known(g, n) is None and not (g.nodes[n]["name"] or "").startswith(CUT_PREFIX)
+    return known(g, n) is None and not (ir.data(g, n)["name"] or "").startswith(CUT_PREFIX)
 
 
 def _quartets(g: nx.DiGraph) -> list[Quartet]:
@@ -176,7 +176,7 @@ def _rotate(g: nx.DiGraph, rw: Rewriter, tx: Transaction, first: int,
             q = Quartet(q.b, q.a, q.y, q.x, q.sp * q.sigma, q.sigma, q.sq * q.tau, q.tau,
                         q.slots)
         (p_root, _), _, (q_root, _), _ = q.slots
-        span = g.nodes[p_root]["span"]
+        span = ir.data(g, p_root)["span"]
         t = rw.mul(q.a, rw.add(q.x, q.y, span), span)
         for root, sign, k_sign, other in ((p_root, q.sp, q.sigma, q.y),
                                           (q_root, q.sq, q.tau, q.x)):
@@ -189,8 +189,8 @@ def _rotate(g: nx.DiGraph, rw: Rewriter, tx: Transaction, first: int,
     for root in sorted(removed):
         parts = [(leaf.node, leaf.sign) for i, leaf in enumerate(leaves[root])
                  if i not in removed[root]] + added[root]
-        node, sign = signed_sum(rw, parts, g.nodes[root]["span"])
-        rebuilt.append((root, node if sign > 0 else rw.neg(node, g.nodes[root]["span"])))
+        node, sign = signed_sum(rw, parts, ir.data(g, root)["span"])
+        rebuilt.append((root, node if sign > 0 else rw.neg(node, ir.data(g, root)["span"])))
     for root, node in rebuilt:
         tx.replace(root, node)
 

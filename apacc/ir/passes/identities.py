@@ -31,7 +31,7 @@ class AlgebraicIdentities:
     @staticmethod
     def _simplify(g: nx.DiGraph, rw: Rewriter, n: int) -> int | None:
         kind, a = ir.op(g, n), ir.args(g, n)
-        span = g.nodes[n]["span"]
+        span = ir.data(g, n)["span"]
         if kind == "neg" and ir.op(g, a[0]) == "neg":
             return ir.args(g, a[0])[0]
         if kind not in ("add", "mul"):

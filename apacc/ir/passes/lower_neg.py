@@ -22,7 +22,7 @@ class LowerNeg:
     def apply(self, g: nx.DiGraph, machine) -> nx.DiGraph:
         rw = Rewriter(g)
         for n in ir.nodes_of(g, "neg"):
-            span = g.nodes[n]["span"]
+            span = ir.data(g, n)["span"]
             (x,) = ir.args(g, n)
             ir.replace_uses(g, n, rw.mul(x, rw.const(-1.0, span=span), span))
         remove_dead(g)

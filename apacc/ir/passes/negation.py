@@ -54,7 +54,7 @@ class _SignRebuild:
     def run(self) -> nx.DiGraph:
         g, h, rw = self.g, self.h, self.rw
         for n in ir.topological(g):
-            d = g.nodes[n]
+            d = ir.data(g, n)
             kind = d["op"]
             if kind in ("input", "const"):
                 self._claim(n, copy_leaf(rw, d), 1)
@@ -87,7 +87,7 @@ class _SignRebuild:
 
     def _product(self, n: int) -> tuple[int, int]:
         (ma, sa), (mb, sb) = (self.rep[a] for a in ir.args(self.g, n))
-        span = self.g.nodes[n]["span"]
+        span = ir.data(self.g, n)["span"]
         sign = sa * sb
         if sign < 0:
             for (x, y), a in zip(((ma, mb), (mb, ma)), ir.args(self.g, n), strict=True):
@@ -100,7 +100,7 @@ class _SignRebuild:
         return ir.op(self.g, a) == "neg" and use_count(self.g, a) > 1
 
     def _sum(self, n: int) -> tuple[int, int]:
-        span = self.g.nodes[n]["span"]
+        span = ir.data(self.g, n)["span"]
         pos: list[int] = []
         negs: list[int] = []
         free: list[tuple[int, int, bool]] = []
@@ -162,7 +162,7 @@ class _SignRebuild:
             return self.negof[m]
         if is_const(h, m):
             return rw.negated_const(m)
-        span = h.nodes[m]["span"]
+        span = ir.data(h, m)["span"]
         if exclusive and ir.op(h, m) in ("mul", "add"):
             a, b = ir.args(h, m)
             if ir.op(h, m) == "mul":

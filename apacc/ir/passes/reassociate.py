@@ -40,7 +40,7 @@ class ReassociateConstants:
         for n in ir.topological(g):
             if n not in g or not is_product_root(g, n):
                 continue
-            span = g.nodes[n]["span"]
+            span = ir.data(g, n)["span"]
             for through_scaled in (False, True):
                 coef, factors = product_factors(g, n, through_scaled)
                 build = partial(build_product, coef=coef, factors=factors, span=span)

@@ -28,7 +28,7 @@ class AddToMul:
             a, b = ir.args(g, n)
             if a != b or not lowers_load(mu, au, (1, -1)):
                 continue
-            new = rw.mul(a, rw.const(2.0, span=g.nodes[n]["span"]), g.nodes[n]["span"])
+            new = rw.mul(a, rw.const(2.0, span=ir.data(g, n)["span"]), ir.data(g, n)["span"])
             ir.replace_uses(g, n, new)
             mu, au = mu + (new in rw.created), au - 1
         remove_dead(g)

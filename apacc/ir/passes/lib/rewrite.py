@@ -74,7 +74,7 @@ class Rewriter:
         self.created: list[int] = []
         self._consts: dict[tuple, int] = {}
         for n in ir.constants(g):
-            d = g.nodes[n]
+            d = ir.data(g, n)
             self._consts.setdefault(const_key(d["value"], d["opaque"], d["name"]), n)
 
     def const(self, value: float, *, opaque: bool = False, name: str | None = None,
@@ -91,14 +91,14 @@ class Rewriter:
     def negated_const(self, n: int) -> int:
         """The const -v of const n: flipping a sign uses no knowledge of the value, so this
         is allowed for opaque constants too (the host sends -v)."""
-        d = self.g.nodes[n]
+        d = ir.data(self.g, n)
         return self.const(-d["value"], opaque=d["opaque"], name=negated_name(d["name"]),
                           span=d["span"])
 
     def partner(self, n: int) -> int | None:
         """The existing const holding -v of opaque const n named "-x" (that is, x), if any:
         factoring then sees m[2] and -m[2] as one factor with a sign."""
-        d = self.g.nodes[n]
+        d = ir.data(self.g, n)
         if d["op"] != "const" or not d["opaque"] or not (d["name"] or "").startswith("-"):
             return None
         m = self._consts.get(const_key(-d["value"], True, negated_name(d["name"])))
@@ -106,22 +106,24 @@ class Rewriter:
 
     def find(self, kind: str, args: tuple[int, ...]) -> int | None:
         """An existing node computing `kind` of `args` (commutation allowed), or None."""
-        commutative = kind in ir.COMMUTATIVE
-        want = sorted(args) if commutative else list(args)
         # Such a node reads every arg: look among the nodes that read them all (a value
-        # read by thousands of nodes would make a scan of its readers quadratic); the
-        # match with the lowest id wins.
+        # read by thousands of nodes would make a scan of its readers quadratic): the
+        # readers of one arg that the other's readers include; the match with the lowest
+        # id wins.
         nodes, succ = self.g.__dict__["_node"], self.g.__dict__["_succ"]
-        readers = succ[args[0]].keys()
+        readers = succ[args[0]]
+        other = None
         if len(args) > 1 and args[1] != args[0]:
-            readers = readers & succ[args[1]].keys()
+            other = succ[args[1]]
+            if len(other) < len(readers):
+                readers, other = other, readers
+        flipped = args[::-1] if kind in ir.COMMUTATIVE else args
         found = None
         for u in readers:
-            d = nodes[u]
-            if d["op"] != kind or (found is not None and u > found):
+            if (found is not None and u > found) or (other is not None and u not in other):
                 continue
-            have = sorted(d["args"]) if commutative else list(d["args"])
-            if have == want:
+            d = nodes[u]
+            if d["op"] == kind and (d["args"] == args or d["args"] == flipped):
                 found = u
         return found
 

@@ -252,11 +252,11 @@ class Polarity:
             if is_const(h, new[a]):
                 return rw.negated_const(new[a])
             if a not in negated:
-                negated[a] = rw.neg(new[a], g.nodes[a]["span"])
+                negated[a] = rw.neg(new[a], ir.data(g, a)["span"])
             return negated[a]
 
         for n in self.nodes:
-            d = g.nodes[n]
+            d = ir.data(g, n)
             kind = d["op"]
             if kind in ("input", "const"):
                 new[n] = copy_leaf(rw, d)

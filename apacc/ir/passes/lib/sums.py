@@ -84,7 +84,7 @@ def variants(g: nx.DiGraph, root: int, lookahead: int, limit: int,
     view, with each of the `lookahead` most shared factors taken first; a view with the
     same terms as an earlier one adds nothing (its rebuilds would be the same).
     `expanded`: the root's "expand" terms, if known for g as it is."""
-    span = g.nodes[root]["span"]
+    span = ir.data(g, root)["span"]
     builds = []
     seen = []
     for mode in MODES:
@@ -103,7 +103,7 @@ def rebuild_as(g: nx.DiGraph, root: int, policy: tuple[str, int, bool], limit: i
     """The rebuild of the sum at root that `policy` = (mode, pick, coef_first) names."""
     mode, pick, coef_first = policy
     return partial(_rebuild, terms=_terms(g, root, mode, limit, dissolve),
-                   span=g.nodes[root]["span"], pick=pick, coef_first=coef_first)
+                   span=ir.data(g, root)["span"], pick=pick, coef_first=coef_first)
 
 
 def _rebuild(rw: Rewriter, terms: list[Term], span, pick: int, coef_first: bool = False) -> int:
