@@ -1,11 +1,13 @@
 """The exact sign choice built on OR-Tools' core (apacc/ir/passes/lib/sat.py): the same
 model proto and the same solution as through `cp_model`, without importing pandas."""
 
+import random
 import subprocess
 import sys
 from pathlib import Path
 
 from hypothesis import given, settings
+from hypothesis import strategies as st
 from irkit import random_dags
 
 from apacc.frontend.lower import lower_source
@@ -90,13 +92,22 @@ def reference_descent(p):
 
 
 @settings(max_examples=60, deadline=None)
-@given(random_dags(max_ops=60))
-def test_the_descent_is_the_plain_descent(g):
-    # the descent counts only what a move touches: the same moves as recounting all
+@given(random_dags(max_ops=60), st.integers(0, 2**32 - 1))
+def test_the_descent_is_the_plain_descent(g, seed):
+    # the descent counts only what a move touches and skips the moves that failed while
+    # nothing they read has moved since: the same moves as recounting everything.  From
+    # the backward choice, and from a random one (which takes several rounds)
+    rng = random.Random(seed)
     fast, plain = Polarity(g), Polarity(g)
     for p in (fast, plain):
         p.backward()
         p.backward(first=False)
-    fast.improve()
-    reference_descent(plain)
-    assert (fast.flip, fast.choice, fast.cost()) == (plain.flip, plain.choice, plain.cost())
+    for start in ("backward", "random"):
+        if start == "random":
+            flips = {n: rng.randint(0, 1) for n in fast.flippable}
+            for p in (fast, plain):
+                p.flip.update(flips)
+                p.recount()
+        fast.improve()
+        reference_descent(plain)
+        assert (fast.flip, fast.choice, fast.cost()) == (plain.flip, plain.choice, plain.cost())

@@ -80,6 +80,7 @@ class Polarity:
                       for n, ops in self.operands.items()}
         self._touched: dict[tuple[int, ...], list[int]] = {}
         self._regions: dict[int, list[int]] = {}
+        self._deps: dict[tuple[int, ...], tuple[int, ...]] = {}
         self.readers: dict[int, list[int]] = defaultdict(list)
         for n in self.nodes:
             for a, _ in self.operands[n]:
@@ -136,18 +137,26 @@ class Polarity:
         """How many values (constants aside) some reader wants negated."""
         return sum(1 for a, k in self.wants.items() if k > 0 and a not in self.constant)
 
-    def _attempt(self, nodes: list[int], change) -> bool:
-        """Apply change() (it flips something of `nodes`); keep it if the cost drops,
-        else undo it.  Only the readers of `nodes` and they themselves change slots, so
-        only their operands' wants move: counted before and after the change, the cost
-        over the operands whose count moved is compared without touching `wants` unless
-        kept."""
+    def _attempt(self, tag: str, nodes: list[int], change) -> bool:
+        """Apply change() (it flips something of `nodes`, the `tag` says what); keep it if
+        the cost drops, else undo it.  Only the readers of `nodes` and they themselves
+        change slots, so only their operands' wants move: counted before and after the
+        change, the cost over the operands whose count moved is compared without touching
+        `wants` unless kept.  The outcome depends only on the flips and choices of those
+        readers and operands and on the operands' wants: an attempt that failed is not
+        made again (it would fail again) until a kept change has moved one of them."""
         key = tuple(nodes)
         touched = self._touched.get(key)
         if touched is None:
-            readers = self.readers
+            readers, operands = self.readers, self.operands
             touched = self._touched[key] = list(dict.fromkeys(
                 r for n in nodes for r in (n, *readers.get(n, ()))))
+            self._deps[key] = tuple({*touched, *(a for r in touched for a, _ in operands[r])})
+        failed = self._failed.get((tag, key))
+        if failed is not None:
+            stamp = self._stamp
+            if failed == self._kept or all(stamp.get(x, 0) <= failed for x in self._deps[key]):
+                return False
         before = self._wanted(touched)
         change()
         after = self._wanted(touched)
@@ -162,10 +171,16 @@ class Polarity:
                     w = wants[a]
                     gain += (w > 0) - (w + step > 0)
         if gain > 0:
+            self._kept += 1
+            stamp = self._stamp
             for a, step in moved:
                 wants[a] += step
+                stamp[a] = self._kept
+            for n in nodes:
+                stamp[n] = self._kept
             return True
         change()  # every change is its own inverse
+        self._failed[tag, key] = self._kept
         return False
 
     def _flip_all(self, nodes: list[int]):
@@ -227,15 +242,18 @@ class Polarity:
     def improve(self, rounds: int = 20) -> None:
         """Local descent: in node order, flip one value, or it with the region whose sign
         follows it, or which operand a mul flips, whenever that lowers the cost."""
+        self._kept = 0  # kept changes so far
+        self._stamp: dict[int, int] = {}  # node -> the kept change that last moved it
+        self._failed: dict[tuple, int] = {}  # attempt -> kept changes when it last failed
         for _ in range(rounds):
             changed = False
             for n in self.nodes:
                 if n in self.flippable:
-                    changed |= (self._attempt([n], self._flip_all([n]))
-                                or self._attempt(region := self._region(n),
+                    changed |= (self._attempt("flip", [n], self._flip_all([n]))
+                                or self._attempt("flip", region := self._region(n),
                                                  self._flip_all(region)))
                 if n in self.choice:
-                    changed |= self._attempt([n], self._swap_choice(n))
+                    changed |= self._attempt("choice", [n], self._swap_choice(n))
             if not changed:
                 return
 
