@@ -32,15 +32,22 @@ class Leaf(NamedTuple):
 
 
 def is_interior_add(g: nx.DiGraph, n: int) -> bool:
-    """True when the add n is flattened into the sum of its only reader."""
-    if ir.op(g, n) != "add" or use_count(g, n) != 1:
+    """True when the add n is flattened into the sum of its only reader (n and the negs
+    between them used once each)."""
+    nodes, succ = g.__dict__["_node"], g.__dict__["_succ"]
+    if nodes[n]["op"] != "add":
         return False
-    (u,) = g.successors(n)
-    while ir.op(g, u) == "neg":
-        if use_count(g, u) != 1:
+    while True:
+        readers = succ[n]
+        if len(readers) != 1:
             return False
-        (u,) = g.successors(u)
-    return ir.op(g, u) == "add"
+        (u,) = readers
+        d = nodes[u]
+        if d["args"].count(n) != 1:  # use_count(g, n) == 1
+            return False
+        if d["op"] != "neg":
+            return d["op"] == "add"
+        n = u
 
 
 def sum_leaves(g: nx.DiGraph, root: int) -> list[Leaf]:
