@@ -167,7 +167,11 @@ def constants(g: nx.DiGraph) -> list[int]:
 def topological(g: nx.DiGraph) -> list[int]:
     """Nodes in a deterministic topological order (smallest id first among ready nodes:
     the order of `nx.lexicographical_topological_sort`, by Kahn's algorithm on a heap of
-    ready ids).  ValueError on a cycle."""
+    ready ids).  ValueError on a cycle.  When every operand has a smaller id than its
+    reader (a graph built in order, as a rebuilding pass leaves it), that order is the ids
+    sorted: the smallest node left is always ready."""
+    if _ascending(g):
+        return sorted(g.__dict__["_node"])
     pred, succ = g.__dict__["_pred"], g.__dict__["_succ"]
     waiting = {n: len(p) for n, p in pred.items() if p}
     ready = [n for n, p in pred.items() if not p]
@@ -219,7 +223,13 @@ def check(g: nx.DiGraph) -> None:
             if d["name"] in names:
                 raise ValueError("two outputs share a name")
             names.add(d["name"])
-    _acyclic(pred, succ)
+    if not _ascending(g):
+        _acyclic(pred, succ)
+
+
+def _ascending(g: nx.DiGraph) -> bool:
+    """True when every node's operands have smaller ids (then g has no cycle)."""
+    return all(a < n for n, d in g.__dict__["_node"].items() for a in d["args"])
 
 
 def _acyclic(pred: dict, succ: dict) -> None:

@@ -134,8 +134,14 @@ def merge_like_terms(terms: list[Term]) -> list[Term]:
 def _candidates(terms: list[Term], coef_first: bool) -> list[tuple[int, str, object]]:
     """Factors shared by two or more terms, most shared first (constant coefficients
     before nodes with `coef_first`, else after at equal count)."""
-    atoms = Counter(a for _, f in terms for a in set(f))
-    coefs = Counter(abs(c) for c, _ in terms if abs(c) != 1.0)
+    atoms: dict[int, int] = {}  # in how many terms each factor occurs
+    coefs: dict[float, int] = {}
+    for c, f in terms:
+        for a in (f if len(f) < 2 else set(f)):
+            atoms[a] = atoms.get(a, 0) + 1
+        c = abs(c)
+        if c != 1.0:
+            coefs[c] = coefs.get(c, 0) + 1
     found: list[tuple[int, str, object]] = [(-k, "atom", a) for a, k in atoms.items() if k >= 2]
     found += [(-k, "coef", c) for c, k in coefs.items() if k >= 2]
     if coef_first:
