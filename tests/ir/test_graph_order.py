@@ -4,7 +4,7 @@ gives the lowest-id equal node however many readers its operands have."""
 
 import networkx as nx
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 
 from apacc.ir import graph as ir
 from apacc.ir.passes.lib.rewrite import Rewriter, dead_from, use_count
@@ -24,6 +24,19 @@ def test_topological_order_survives_rewired_edges(g):
     for n in ir.topological(g):
         if ir.op(g, n) in ("add", "mul"):
             ir.set_args(g, n, tuple(reversed(ir.args(g, n))))
+    assert ir.topological(g) == list(nx.lexicographical_topological_sort(g))
+
+
+@settings(max_examples=40, deadline=None)
+@given(random_dags(max_ops=50))
+def test_topological_order_with_operands_newer_than_readers(g):
+    """A value rebuilt as a new node (a larger id) and its readers moved to it, as the
+    passes do: the order is still networkx's lexicographical one."""
+    for n in ir.topological(g):
+        if ir.op(g, n) in ("add", "mul"):
+            ir.replace_uses(g, n, ir.add_node(g, ir.op(g, n), ir.args(g, n)))
+    assume(any(a > n for n in g for a in ir.args(g, n)))
+    ir.check(g)
     assert ir.topological(g) == list(nx.lexicographical_topological_sort(g))
 
 
