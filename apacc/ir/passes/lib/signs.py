@@ -70,8 +70,9 @@ class Polarity:
 
     def __init__(self, g: nx.DiGraph) -> None:
         self.g = g
-        self.nodes = [n for n in ir.topological(g) if ir.op(g, n) != "neg"]
-        self.kind = {n: ir.op(g, n) for n in self.nodes}
+        data = g.__dict__["_node"]
+        self.nodes = [n for n in ir.topological(g) if data[n]["op"] != "neg"]
+        self.kind = {n: data[n]["op"] for n in self.nodes}
         self.constant = {n for n in self.nodes if self.kind[n] == "const"}
         self.flippable = {n: None for n in self.nodes if self.kind[n] in ("add", "mul")}
         self.flip = dict.fromkeys(self.nodes, 0)
@@ -93,8 +94,7 @@ class Polarity:
 
     def recount(self) -> None:
         self.wants.clear()
-        for n in self.nodes:
-            self._count(n, +1)
+        self.wants.update(self._wanted(self.nodes))
 
     def _default_choice(self, n: int) -> int:
         """A mul takes a wrong sign on its constant operand, if it has one (free)."""
@@ -128,10 +128,6 @@ class Polarity:
                 if pr ^ flip[a] ^ s:
                     count[a] = count.get(a, 0) + 1
         return count
-
-    def _count(self, n: int, step: int) -> None:
-        for i in self._slots(n):
-            self.wants[self.operands[n][i][0]] += step
 
     def cost(self) -> int:
         """How many values (constants aside) some reader wants negated."""
