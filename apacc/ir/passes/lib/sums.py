@@ -40,12 +40,13 @@ def shared_pairs(g: nx.DiGraph, roots: list[int], limit: int,
 
 
 def _terms(g: nx.DiGraph, root: int, mode: str, limit: int,
-           dissolve: frozenset[int] = frozenset()) -> list[Term]:
+           dissolve: frozenset[int] = frozenset(), leaves: list | None = None) -> list[Term]:
     """The terms of the sum at root, seen the way `mode` says (see the class docstring);
-    nodes in `dissolve` are flattened (a mul) or multiplied out (an add) even if shared."""
+    nodes in `dissolve` are flattened (a mul) or multiplied out (an add) even if shared.
+    `leaves`: the root's `sum_leaves`, if known for g as it is."""
     deep = mode != "exclusive"
     terms = []
-    for leaf in sum_leaves(g, root):
+    for leaf in sum_leaves(g, root) if leaves is None else leaves:
         if leaf.exclusive or deep or leaf.node in dissolve:
             coef, factors = product_factors(g, leaf.node, deep, dissolve)
         else:
@@ -87,9 +88,16 @@ def variants(g: nx.DiGraph, root: int, lookahead: int, limit: int,
     span = ir.data(g, root)["span"]
     builds = []
     seen = []
+    leaves = sum_leaves(g, root)  # one walk for the three views
+    deep: list[Term] = []
     for mode in MODES:
-        terms = expanded if mode == "expand" and expanded is not None else \
-            _terms(g, root, mode, limit)
+        if mode == "expand":  # the deep view multiplied out
+            terms = expanded if expanded is not None else _expand(
+                g, deep, limit, frozenset(), expand_exclusive=True)
+        else:
+            terms = _terms(g, root, mode, limit, leaves=leaves)
+            if mode == "deep":
+                deep = terms
         if terms in seen:
             continue
         seen.append(terms)
