@@ -250,7 +250,8 @@ def measure(g: nx.DiGraph, rw: Rewriter, root: int, build, weight=None,
 def _drop(g: nx.DiGraph, fresh: list[int]) -> None:
     """Remove nodes a failed rewrite created (nothing outside them reads them)."""
     g.remove_nodes_from(dead_from(g, fresh))
-    g.remove_nodes_from([n for n in fresh if n in g and g.out_degree(n) == 0])
+    succ = g.__dict__["_succ"]
+    g.remove_nodes_from([n for n in fresh if n in succ and not succ[n]])
 
 
 class Transaction:
