@@ -105,6 +105,11 @@ def _changed(g: nx.DiGraph) -> None:
 # read through `g.__dict__` because networkx's type stubs leave these attributes out.
 
 
+def data(g: nx.DiGraph, n: int) -> dict:
+    """Node n's attribute dict (what `g.nodes[n]` gives, without building the view)."""
+    return g.__dict__["_node"][n]
+
+
 def op(g: nx.DiGraph, n: int) -> str:
     return g.__dict__["_node"][n]["op"]
 
@@ -162,7 +167,11 @@ def constants(g: nx.DiGraph) -> list[int]:
 def topological(g: nx.DiGraph) -> list[int]:
     """Nodes in a deterministic topological order (smallest id first among ready nodes:
     the order of `nx.lexicographical_topological_sort`, by Kahn's algorithm on a heap of
-    ready ids).  ValueError on a cycle."""
+    ready ids).  ValueError on a cycle.  When every operand has a smaller id than its
+    reader (a graph built in order, as a rebuilding pass leaves it), that order is the ids
+    sorted: the smallest node left is always ready."""
+    if _ascending(g):
+        return sorted(g.__dict__["_node"])
     pred, succ = g.__dict__["_pred"], g.__dict__["_succ"]
     waiting = {n: len(p) for n, p in pred.items() if p}
     ready = [n for n, p in pred.items() if not p]
@@ -205,7 +214,8 @@ def check(g: nx.DiGraph) -> None:
         kind, operands = d["op"], d["args"]
         if kind not in ARITY or len(operands) != ARITY[kind]:
             raise ValueError(f"node {n}: bad op or arity")
-        if pred[n].keys() != set(operands):
+        edges = pred[n]
+        if len(edges) != len(set(operands)) or any(a not in edges for a in operands):
             raise ValueError(f"node {n}: edges do not match args")
         if kind == "output":
             if succ[n]:
@@ -213,4 +223,27 @@ def check(g: nx.DiGraph) -> None:
             if d["name"] in names:
                 raise ValueError("two outputs share a name")
             names.add(d["name"])
-    topological(g)  # ValueError on a cycle
+    if not _ascending(g):
+        _acyclic(pred, succ)
+
+
+def _ascending(g: nx.DiGraph) -> bool:
+    """True when every node's operands have smaller ids (then g has no cycle)."""
+    return all(a < n for n, d in g.__dict__["_node"].items() for a in d["args"])
+
+
+def _acyclic(pred: dict, succ: dict) -> None:
+    """ValueError unless the graph is a DAG: Kahn's algorithm without `topological`'s
+    heap, as only whether every node comes out matters."""
+    waiting = {n: len(p) for n, p in pred.items() if p}
+    ready = [n for n, p in pred.items() if not p]
+    while ready:
+        for u in succ[ready.pop()]:
+            left = waiting[u] - 1
+            if left:
+                waiting[u] = left
+            else:
+                del waiting[u]
+                ready.append(u)
+    if waiting:
+        raise ValueError("the graph has a cycle")

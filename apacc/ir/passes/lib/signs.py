@@ -22,6 +22,7 @@ import networkx as nx
 
 from apacc.ir import graph as ir
 from apacc.ir.passes.lib.rewrite import copy_leaf, fresh_graph, is_const, remove_dead, use_count
+from apacc.ir.passes.lib.sat import Model
 
 
 def strip_negs(g: nx.DiGraph, n: int, sign: int = 1) -> tuple[int, int]:
@@ -64,15 +65,23 @@ def choose_signs(g: nx.DiGraph, exact_time: float = 0.0) -> nx.DiGraph:
 class Polarity:
     """The sign problem of a graph g: for each reader, its operands (negs stripped, with
     the sign of the edge), the current choice, and how many readers want each value's
-    negation."""
+    negation.  `flip` holds every node's p_v (0 for the nodes not in `flippable`, the adds
+    and muls); `_bits` the operands with their edge signs as 0/1, for the hot loops."""
 
     def __init__(self, g: nx.DiGraph) -> None:
         self.g = g
-        self.nodes = [n for n in ir.topological(g) if ir.op(g, n) != "neg"]
-        self.kind = {n: ir.op(g, n) for n in self.nodes}
+        data = g.__dict__["_node"]
+        self.nodes = [n for n in ir.topological(g) if data[n]["op"] != "neg"]
+        self.kind = {n: data[n]["op"] for n in self.nodes}
         self.constant = {n for n in self.nodes if self.kind[n] == "const"}
-        self.flip = {n: 0 for n in self.nodes if self.kind[n] in ("add", "mul")}
+        self.flippable = {n: None for n in self.nodes if self.kind[n] in ("add", "mul")}
+        self.flip = dict.fromkeys(self.nodes, 0)
         self.operands = {n: [strip_negs(g, a) for a in ir.args(g, n)] for n in self.nodes}
+        self._bits = {n: tuple((a, int(s < 0)) for a, s in ops)
+                      for n, ops in self.operands.items()}
+        self._touched: dict[tuple[int, ...], list[int]] = {}
+        self._regions: dict[int, list[int]] = {}
+        self._deps: dict[tuple[int, ...], tuple[int, ...]] = {}
         self.readers: dict[int, list[int]] = defaultdict(list)
         for n in self.nodes:
             for a, _ in self.operands[n]:
@@ -85,8 +94,7 @@ class Polarity:
 
     def recount(self) -> None:
         self.wants.clear()
-        for n in self.nodes:
-            self._count(n, +1)
+        self.wants.update(self._wanted(self.nodes))
 
     def _default_choice(self, n: int) -> int:
         """A mul takes a wrong sign on its constant operand, if it has one (free)."""
@@ -94,63 +102,81 @@ class Polarity:
         return 1 if b in self.constant and a not in self.constant else 0
 
     def _slots(self, n: int) -> list[int]:
-        """The operand positions whose value reader n wants negated under the choice."""
-        kind = self.kind[n]
-        ops = self.operands[n]
+        """The operand positions whose value reader n wants negated under the choice: of
+        an add or an output (whose p is 0), each operand a read with edge sign s where
+        p_n xor p_a xor s; of a mul, the chosen one if p_n xor p_a xor p_b xor s_a xor s_b."""
         flip = self.flip
-        if kind == "add":
-            pn = flip[n]
-            return [i for i, (a, s) in enumerate(ops) if pn ^ flip.get(a, 0) ^ (s < 0)]
-        if kind == "output":
-            return [i for i, (a, s) in enumerate(ops) if flip.get(a, 0) ^ (s < 0)]
-        if kind == "mul":
-            t = flip[n]
-            for a, s in ops:
-                t ^= flip.get(a, 0) ^ (s < 0)
-            return [self.choice[n]] if t else []
-        return []
+        pn = flip[n]
+        if n in self.choice:
+            (a, sa), (b, sb) = self._bits[n]
+            return [self.choice[n]] if pn ^ flip[a] ^ flip[b] ^ sa ^ sb else []
+        return [i for i, (a, s) in enumerate(self._bits[n]) if pn ^ flip[a] ^ s]
 
-    def _count(self, n: int, step: int) -> None:
-        for i in self._slots(n):
-            self.wants[self.operands[n][i][0]] += step
+    def _wanted(self, readers: list[int]) -> dict[int, int]:
+        """Value -> how many slots of `readers` want it negated (`_slots`, counted)."""
+        count: dict[int, int] = {}
+        flip, choice, bits = self.flip, self.choice, self._bits
+        for r in readers:
+            pr = flip[r]
+            if r in choice:
+                (a, sa), (b, sb) = ops = bits[r]
+                if pr ^ flip[a] ^ flip[b] ^ sa ^ sb:
+                    a = ops[choice[r]][0]
+                    count[a] = count.get(a, 0) + 1
+                continue
+            for a, s in bits[r]:
+                if pr ^ flip[a] ^ s:
+                    count[a] = count.get(a, 0) + 1
+        return count
 
     def cost(self) -> int:
         """How many values (constants aside) some reader wants negated."""
         return sum(1 for a, k in self.wants.items() if k > 0 and a not in self.constant)
 
-    def _attempt(self, nodes: list[int], change) -> bool:
-        """Apply change() (it flips something of `nodes`); keep it if the cost drops,
-        else undo it.  Only the readers of `nodes` and they themselves change slots, so
-        only their operands' wants move: counted before and after the change, the cost
-        over those operands is compared without touching `wants` unless kept."""
-        touched = list(dict.fromkeys(r for n in nodes for r in (n, *self.readers.get(n, []))))
-        operands = self.operands
-
-        def wanted() -> dict[int, int]:
-            count: dict[int, int] = {}
-            for r in touched:
-                for i in self._slots(r):
-                    a = operands[r][i][0]
-                    count[a] = count.get(a, 0) + 1
-            return count
-
-        before = wanted()
+    def _attempt(self, tag: str, nodes: list[int], change) -> bool:
+        """Apply change() (it flips something of `nodes`, the `tag` says what); keep it if
+        the cost drops, else undo it.  Only the readers of `nodes` and they themselves
+        change slots, so only their operands' wants move: counted before and after the
+        change, the cost over the operands whose count moved is compared without touching
+        `wants` unless kept.  The outcome depends only on the flips and choices of those
+        readers and operands and on the operands' wants: an attempt that failed is not
+        made again (it would fail again) until a kept change has moved one of them."""
+        key = tuple(nodes)
+        touched = self._touched.get(key)
+        if touched is None:
+            readers, operands = self.readers, self.operands
+            touched = self._touched[key] = list(dict.fromkeys(
+                r for n in nodes for r in (n, *readers.get(n, ()))))
+            self._deps[key] = tuple({*touched, *(a for r in touched for a, _ in operands[r])})
+        failed = self._failed.get((tag, key))
+        if failed is not None:
+            stamp = self._stamp
+            if failed == self._kept or all(stamp.get(x, 0) <= failed for x in self._deps[key]):
+                return False
+        before = self._wanted(touched)
         change()
-        after = wanted()
-        watch = {a for r in touched for a, _ in operands[r]} | set(nodes)
+        after = self._wanted(touched)
         wants, constant = self.wants, self.constant
-        old = new = 0
-        for a in watch:
-            if a in constant:
-                continue
-            w = wants[a]
-            old += w > 0
-            new += w - before.get(a, 0) + after.get(a, 0) > 0
-        if new < old:
-            for a in before.keys() | after.keys():
-                wants[a] += after.get(a, 0) - before.get(a, 0)
+        moved = []
+        gain = 0
+        for a in before.keys() | after.keys():
+            step = after.get(a, 0) - before.get(a, 0)
+            if step:
+                moved.append((a, step))
+                if a not in constant:
+                    w = wants[a]
+                    gain += (w > 0) - (w + step > 0)
+        if gain > 0:
+            self._kept += 1
+            stamp = self._stamp
+            for a, step in moved:
+                wants[a] += step
+                stamp[a] = self._kept
+            for n in nodes:
+                stamp[n] = self._kept
             return True
         change()  # every change is its own inverse
+        self._failed[tag, key] = self._kept
         return False
 
     def _flip_all(self, nodes: list[int]):
@@ -166,12 +192,15 @@ class Polarity:
 
     def _region(self, v: int) -> list[int]:
         """v and the readers whose sign follows it for free: a mul reading a flipped node
-        flips too, and so does an add all of whose non-constant operands flipped."""
-        region = [v]
+        flips too, and so does an add all of whose non-constant operands flipped.  It
+        depends on the graph only, so it is kept per v."""
+        if v in self._regions:
+            return self._regions[v]
+        region = self._regions[v] = [v]
         inside = {v}
         for n in region:
             for u in self.readers.get(n, []):
-                if u in inside or u not in self.flip:
+                if u in inside or u not in self.flippable:
                     continue
                 ops = [a for a, _ in self.operands[u] if a not in self.constant]
                 if self.kind[u] == "mul" or all(a in inside for a in ops):
@@ -187,7 +216,7 @@ class Polarity:
         decided = set()
         for v in reversed(self.nodes):
             decided.add(v)
-            if v not in self.flip:
+            if v not in self.flippable:
                 continue
             wish = [0, 0]
             for u in self.readers.get(v, []):
@@ -202,22 +231,25 @@ class Polarity:
                     other = b if a == v else a
                     if a == b or other in self.constant or (first and other not in decided):
                         continue
-                    wish[self.flip[u] ^ self.flip.get(other, 0) ^ (sa < 0) ^ (sb < 0)] += 1
+                    wish[self.flip[u] ^ self.flip[other] ^ (sa < 0) ^ (sb < 0)] += 1
             self.flip[v] = 1 if wish[1] > wish[0] else 0
         self.recount()
 
     def improve(self, rounds: int = 20) -> None:
         """Local descent: in node order, flip one value, or it with the region whose sign
         follows it, or which operand a mul flips, whenever that lowers the cost."""
+        self._kept = 0  # kept changes so far
+        self._stamp: dict[int, int] = {}  # node -> the kept change that last moved it
+        self._failed: dict[tuple, int] = {}  # attempt -> kept changes when it last failed
         for _ in range(rounds):
             changed = False
             for n in self.nodes:
-                if n in self.flip:
-                    changed |= (self._attempt([n], self._flip_all([n]))
-                                or self._attempt(region := self._region(n),
+                if n in self.flippable:
+                    changed |= (self._attempt("flip", [n], self._flip_all([n]))
+                                or self._attempt("flip", region := self._region(n),
                                                  self._flip_all(region)))
                 if n in self.choice:
-                    changed |= self._attempt([n], self._swap_choice(n))
+                    changed |= self._attempt("choice", [n], self._swap_choice(n))
             if not changed:
                 return
 
@@ -234,11 +266,11 @@ class Polarity:
             if is_const(h, new[a]):
                 return rw.negated_const(new[a])
             if a not in negated:
-                negated[a] = rw.neg(new[a], g.nodes[a]["span"])
+                negated[a] = rw.neg(new[a], ir.data(g, a)["span"])
             return negated[a]
 
         for n in self.nodes:
-            d = g.nodes[n]
+            d = ir.data(g, n)
             kind = d["op"]
             if kind in ("input", "const"):
                 new[n] = copy_leaf(rw, d)
@@ -252,20 +284,43 @@ class Polarity:
         remove_dead(h)
         return h
 
-    def solve_exact(self, time_limit: float, seed: int = 0) -> bool:
+    def solve_exact(self, time_limit: float, seed: int = 0, lean: bool = True) -> bool:
         """Improve the choice with CP-SAT: booleans p_v and need_a, for every add slot
         need_a >= p_v xor p_a xor s (linearised), for every output slot
         need_a >= p_a xor s, for every mul p_v + p_a + p_b + s = 2k + t and
         need_a + need_b >= t (constants need nothing), minimising the sum of need_a.  The
         current choice is the hint, so the result is never worse.  One worker, a fixed
-        seed and a deterministic time limit make it reproducible.  Returns whether the
-        cost dropped."""
-        from ortools.sat.python import cp_model
+        seed and a deterministic time limit make it reproducible; the model is built on
+        OR-Tools' core (`apacc.ir.passes.lib.sat`; `lean` False: on `cp_model`, the same
+        proto).  Returns whether the cost dropped."""
+        model, p, need = self.exact_model(lean)
+        values = model.solve([*p.values(), *need.values()], seed=seed, time_limit=time_limit)
+        if values is None:
+            return False
+        value = dict(zip([*(("p", n) for n in p), *(("need", n) for n in need)], values,
+                         strict=True))
+        before = self.cost()
+        old_flip, old_choice = dict(self.flip), dict(self.choice)
+        for n in p:
+            self.flip[n] = value["p", n]
+        for n in self.choice:
+            for i, (a, _) in enumerate(self.operands[n]):
+                if a in need and value["need", a]:
+                    self.choice[n] = i
+        self.recount()
+        if self.cost() < before:
+            return True
+        self.flip, self.choice = old_flip, old_choice
+        self.recount()
+        return False
 
+    def exact_model(self, lean: bool = True) -> tuple[Model, dict, dict]:
+        """The CP-SAT model `solve_exact` solves, hinted with the current choice, and its
+        variables p_v and need_a (dicts by node)."""
         g = self.g
-        model = cp_model.CpModel()
-        p = {n: model.new_bool_var(f"p{n}") for n in self.flip}
-        need = {n: model.new_bool_var(f"need{n}") for n in self.nodes
+        model = Model(lean)
+        p = {n: model.bool_var(f"p{n}") for n in self.flippable}
+        need = {n: model.bool_var(f"need{n}") for n in self.nodes
                 if ir.op(g, n) in ("add", "mul", "input")}
 
         def sign(n: int):
@@ -286,32 +341,12 @@ class Polarity:
                         model.add(need[a] >= 1 - pv - sign(a))
                         model.add(need[a] >= pv + sign(a) - 1)
             elif kind == "mul" and all(a in need for a, _ in ops):
-                t = model.new_bool_var(f"t{v}")
-                k = model.new_int_var(0, 2, f"k{v}")
+                t = model.bool_var(f"t{v}")
+                k = model.int_var(0, 2, f"k{v}")
                 parity = sum(1 for _, s in ops if s < 0) % 2
                 model.add(sign(v) + sum(sign(a) for a, _ in ops) + parity == 2 * k + t)
                 model.add(sum(need[a] for a, _ in ops) >= t)
         model.minimize(sum(need.values()))
         for n, var in p.items():
-            model.add_hint(var, self.flip[n])
-        solver = cp_model.CpSolver()
-        solver.parameters.num_workers = 1
-        solver.parameters.random_seed = seed
-        solver.parameters.max_deterministic_time = time_limit
-        status = solver.solve(model)
-        if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
-            return False
-        before = self.cost()
-        old_flip, old_choice = dict(self.flip), dict(self.choice)
-        for n, var in p.items():
-            self.flip[n] = solver.value(var)
-        for n in self.choice:
-            for i, (a, _) in enumerate(self.operands[n]):
-                if a in need and solver.value(need[a]):
-                    self.choice[n] = i
-        self.recount()
-        if self.cost() < before:
-            return True
-        self.flip, self.choice = old_flip, old_choice
-        self.recount()
-        return False
+            model.hint(var, self.flip[n])
+        return model, p, need

@@ -40,12 +40,13 @@ def shared_pairs(g: nx.DiGraph, roots: list[int], limit: int,
 
 
 def _terms(g: nx.DiGraph, root: int, mode: str, limit: int,
-           dissolve: frozenset[int] = frozenset()) -> list[Term]:
+           dissolve: frozenset[int] = frozenset(), leaves: list | None = None) -> list[Term]:
     """The terms of the sum at root, seen the way `mode` says (see the class docstring);
-    nodes in `dissolve` are flattened (a mul) or multiplied out (an add) even if shared."""
+    nodes in `dissolve` are flattened (a mul) or multiplied out (an add) even if shared.
+    `leaves`: the root's `sum_leaves`, if known for g as it is."""
     deep = mode != "exclusive"
     terms = []
-    for leaf in sum_leaves(g, root):
+    for leaf in sum_leaves(g, root) if leaves is None else leaves:
         if leaf.exclusive or deep or leaf.node in dissolve:
             coef, factors = product_factors(g, leaf.node, deep, dissolve)
         else:
@@ -84,12 +85,19 @@ def variants(g: nx.DiGraph, root: int, lookahead: int, limit: int,
     view, with each of the `lookahead` most shared factors taken first; a view with the
     same terms as an earlier one adds nothing (its rebuilds would be the same).
     `expanded`: the root's "expand" terms, if known for g as it is."""
-    span = g.nodes[root]["span"]
+    span = ir.data(g, root)["span"]
     builds = []
     seen = []
+    leaves = sum_leaves(g, root)  # one walk for the three views
+    deep: list[Term] = []
     for mode in MODES:
-        terms = expanded if mode == "expand" and expanded is not None else \
-            _terms(g, root, mode, limit)
+        if mode == "expand":  # the deep view multiplied out
+            terms = expanded if expanded is not None else _expand(
+                g, deep, limit, frozenset(), expand_exclusive=True)
+        else:
+            terms = _terms(g, root, mode, limit, leaves=leaves)
+            if mode == "deep":
+                deep = terms
         if terms in seen:
             continue
         seen.append(terms)
@@ -103,7 +111,7 @@ def rebuild_as(g: nx.DiGraph, root: int, policy: tuple[str, int, bool], limit: i
     """The rebuild of the sum at root that `policy` = (mode, pick, coef_first) names."""
     mode, pick, coef_first = policy
     return partial(_rebuild, terms=_terms(g, root, mode, limit, dissolve),
-                   span=g.nodes[root]["span"], pick=pick, coef_first=coef_first)
+                   span=ir.data(g, root)["span"], pick=pick, coef_first=coef_first)
 
 
 def _rebuild(rw: Rewriter, terms: list[Term], span, pick: int, coef_first: bool = False) -> int:
@@ -134,8 +142,14 @@ def merge_like_terms(terms: list[Term]) -> list[Term]:
 def _candidates(terms: list[Term], coef_first: bool) -> list[tuple[int, str, object]]:
     """Factors shared by two or more terms, most shared first (constant coefficients
     before nodes with `coef_first`, else after at equal count)."""
-    atoms = Counter(a for _, f in terms for a in set(f))
-    coefs = Counter(abs(c) for c, _ in terms if abs(c) != 1.0)
+    atoms: dict[int, int] = {}  # in how many terms each factor occurs
+    coefs: dict[float, int] = {}
+    for c, f in terms:
+        for a in (f if len(f) < 2 else set(f)):
+            atoms[a] = atoms.get(a, 0) + 1
+        c = abs(c)
+        if c != 1.0:
+            coefs[c] = coefs.get(c, 0) + 1
     found: list[tuple[int, str, object]] = [(-k, "atom", a) for a, k in atoms.items() if k >= 2]
     found += [(-k, "coef", c) for c, k in coefs.items() if k >= 2]
     if coef_first:
