@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import bisect
 import heapq
+import sys
 from collections import Counter
 from dataclasses import dataclass, replace
 from functools import cached_property
@@ -57,6 +58,10 @@ from apacc.sched.schedule import Schedule
 
 SNAPSHOT_EVERY = 32
 """A run kept for forking (`_run`) records its state every this many cycles."""
+
+CUT_EVERY = 8
+"""A run that may be cut short (`_ListScheduler.cap`) checks its lower bound
+(`_ListScheduler._beyond`) every this many cycles."""
 
 UNITS = ("add", "mul")
 """The ops of a type-1 word: one on the AU, one on the MU."""
@@ -113,8 +118,8 @@ def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None 
     for variant, tie in variants:  # the shortest, then the fewest registers, then the first
         if length <= bounds.value:
             break
-        try:
-            run = shortest_run(variant, value_budget, top, bounds.value, tie)
+        try:  # a variant longer than `length` loses: its runs may stop there (`shortest_run`)
+            run = shortest_run(variant, value_budget, top, bounds.value, tie, cap=length)
         except ScheduleError:
             continue
         run_key = (run[1], shape.registers(run[0]))
@@ -157,6 +162,7 @@ class _Shape:
     operands: dict[int, list[int]]
     readers: dict[int, list[int]]
     height: dict[int, int]
+    tail: dict[int, int]  # `bounds.heights`, whatever `height` ranks by (`_beyond`)
     profile: list[int]  # `reference_profile`
     order: list[int]  # `reference_order`
     writes: dict[int, bool]  # kind in VALUE_OPS
@@ -177,8 +183,24 @@ class _Shape:
         writes = {n: k in VALUE_OPS for n, k in kind.items()}
         offset = {n: machine.write_offset(k) for n, k in kind.items() if writes[n]}
         latency = {n: machine.latency(k) for n, k in kind.items()}
-        return cls(g, machine, aim, kind, operands, readers, heights(g, machine),
+        tall = heights(g, machine)
+        return cls(g, machine, aim, kind, operands, readers, tall, tall,
                    reference_profile(g, order), order, writes, offset, latency)
+
+    @cached_property
+    def levels(self) -> tuple[dict[int, tuple[int, int]], list[int], list[list[int]]]:
+        """The tables of `_ListScheduler._beyond`: each add, multiply and input's (row,
+        level), the row 0 for adds, 1 for multiplies, 2 for inputs, the level its place
+        among the distinct heights (`tail`), tallest first; those heights; and the count
+        of each row's nodes at each level."""
+        rows = {"add": 0, "mul": 1, "input": 2}
+        tall = sorted({h for n, h in self.tail.items() if self.kind[n] in rows}, reverse=True)
+        level = {h: i for i, h in enumerate(tall)}
+        place = {n: (rows[k], level[self.tail[n]]) for n, k in self.kind.items() if k in rows}
+        counts = [[0] * len(tall) for _ in rows]
+        for row, i in place.values():
+            counts[row][i] += 1
+        return place, tall, counts
 
     @cached_property
     def profile_max(self) -> _RangeMax:
@@ -229,7 +251,7 @@ def ladder(top_least: int, floor: int, reference: int) -> list[int]:
 
 
 def shortest_run(shape: _Shape, value_budget: int, top: int, bound: int,
-                 tie: dict[int, int]) -> tuple[dict[int, int], int]:
+                 tie: dict[int, int], cap: int | None = None) -> tuple[dict[int, int], int]:
     """The shortest run that fits `value_budget` value registers, from a family of runs
     fixed by the graph alone: `_best_run` at the machine's budget `top` and at each
     budget of `ladder` below the least budget that top run depends on.  A run fits
@@ -240,7 +262,13 @@ def shortest_run(shape: _Shape, value_budget: int, top: int, bound: int,
     (`_ListScheduler.least_budget`); ladder budgets at or above it are the same run and
     are skipped.  The search stops when a fitting run meets `bound`; among runs of one
     length the one using the fewest registers wins (ties: the first).  The result's
-    length is the least over the family's runs that fit, whatever the order."""
+    length is the least over the family's runs that fit, whatever the order.
+
+    With `cap`, a result longer than `cap` is of no use to the caller (it raises or
+    returns any such result); the runs below `top` then stop as soon as they cannot
+    beat `cap` or the best length so far (`_best_run`), and the result is the same
+    whenever it is not longer than `cap`.  The run at `top` never stops early: its least
+    budget fixes the ladder."""
     if value_budget < shape.floor:
         raise ScheduleError(f"register budget cannot be met: an operation reads "
                             f"{shape.floor} values and {value_budget} registers are left "
@@ -255,11 +283,15 @@ def shortest_run(shape: _Shape, value_budget: int, top: int, bound: int,
         budget = steps.pop(0)
         if covered is not None and budget >= covered:
             continue
+        lengths = [n for n in (cap, best_key and best_key[0]) if n is not None]
+        limit = None if budget == top else min(lengths, default=sys.maxsize)
         try:
-            run, covered = _best_run(shape, budget, bound, tie, forks)
+            run, covered = _best_run(shape, budget, bound, tie, forks, limit)
         except _Failed as e:
             failure, covered = failure or e.error, e.least
         else:
+            if run is None:  # stopped: longer than `limit`
+                continue
             key = (run[1], shape.registers(run[0]))
             if key[1] <= value_budget and (best_key is None or key < best_key):
                 best, best_key = run, key
@@ -282,12 +314,32 @@ class _Failed(Exception):
         self.error, self.least = error, least
 
 
+class _Cut(Exception):
+    """A run stopped, longer than its cap (`_run`); `least` as in `_best_run`."""
+
+    def __init__(self, least: int):
+        super().__init__(f"stopped; least budget {least}")
+        self.least = least
+
+
 def _best_run(shape: _Shape, budget: int, bound: int, tie: dict[int, int],
-              forks: dict | None = None) -> tuple[tuple[dict[int, int], int], int]:
+              forks: dict | None = None, cap: int | None = None
+              ) -> tuple[tuple[dict[int, int], int] | None, int]:
     """((cycles, length), least budget making the same decisions) at value budget
     `budget`: the shorter of the height run and the justified run (not needed when the
     first meets `bound`) of the first strategy that meets the budget, equally tall ops
-    ranked by `tie`; `_Failed` when none does.  `forks` as in `_run`."""
+    ranked by `tie`; `_Failed` when none does.  `forks` as in `_run`.
+
+    With `cap` (None: every run to its end), the justified run stops as soon as its
+    lower bound (`_ListScheduler._beyond`) shows that it cannot be shorter than the
+    first run, or than `cap` + 1: whatever it would have done, failed or not, the
+    answer is then the first run, or longer than `cap` (None).  The least budget
+    reported is the stopped run's least budget so far: at every budget from there up to
+    `budget`, every run before it and the first run are the same runs, and the
+    justified run makes the same decisions up to that cycle, so it stops there too,
+    with the same answer; skipping those budgets (`shortest_run`'s `covered`) skips
+    nothing the full runs could have given.  (The first run cannot be stopped: a
+    justified run after it may be shorter than `cap` whatever the first run's length.)"""
     failure = None
     least = 0
     for strategy in STRATEGIES:
@@ -299,11 +351,14 @@ def _best_run(shape: _Shape, budget: int, bound: int, tie: dict[int, int],
         least = max(least, first_least)
         if first[1] <= bound:
             return first, least
+        limit = None if cap is None else min(cap, first[1] - 1)
         try:
             again, again_least = _run(shape, budget, strategy,
-                                      justified_heights(shape, *first), tie, forks)
+                                      justified_heights(shape, *first), tie, forks, limit)
         except _Failed as e:
             return first, max(least, e.least)
+        except _Cut as e:  # `again` would not have been shorter than `limit` + 1
+            return (first if cap is None or first[1] <= cap else None), max(least, e.least)
         least = max(least, again_least)
         return (again if again[1] < first[1] else first), least
     assert failure is not None
@@ -311,9 +366,11 @@ def _best_run(shape: _Shape, budget: int, bound: int, tie: dict[int, int],
 
 
 def _run(shape: _Shape, budget: int, strategy: str, height: dict[int, int],
-         tie: dict[int, int], forks: dict | None) -> tuple[tuple[dict[int, int], int], int]:
+         tie: dict[int, int], forks: dict | None, cap: int | None = None
+         ) -> tuple[tuple[dict[int, int], int], int]:
     """((cycles, length), least budget) of one `_ListScheduler` run; `_Failed` when it
-    fails.
+    fails; `_Cut` when it stops with every end it could have longer than `cap`
+    (`_ListScheduler._beyond`).
 
     `forks` (one per tie: `shortest_run`'s runs descend in budget) keeps the last run of
     each strategy, by height and by justified height, and the ranks by height.  A run
@@ -340,6 +397,7 @@ def _run(shape: _Shape, budget: int, strategy: str, height: dict[int, int],
         forks[key] = run
         if height is shape.height:
             forks["rank"] = run.rank
+    run.cap = cap
     try:
         return run.schedule(), run.least_budget
     except ScheduleError as e:
@@ -411,6 +469,9 @@ class _ListScheduler:
         self.last_landing = -1
         self.binds: bool | None = None  # `_binding()` in the current cycle, once asked
         self.clock = (0, -1, 1)  # `schedule`'s cycle, last type-1 word and end, at start
+        self.cap: int | None = None  # stop once the length provably exceeds it (`_beyond`)
+        self.place, self.tall, counts = shape.levels
+        self.left = [list(row) for row in counts]  # `levels` counts of unissued nodes
         self.snapshots: list[tuple] | None = None  # `_snapshot`s, when kept (`_run`)
         self.result: tuple[dict[int, int], int] | None = None  # `schedule`'s, once done
         for n in sources:
@@ -422,11 +483,14 @@ class _ListScheduler:
         """Issue every node; return (cycle of each node, body length)."""
         t, last_type1, end = self.clock
         kind, readers, offset, snapshots = self.kind, self.readers, self.offset, self.snapshots
+        cap = self.cap
         while len(self.cycle) < len(kind):
             if snapshots is not None and not t % SNAPSHOT_EVERY and (
                     not snapshots or snapshots[-1][0] < t):
                 snapshots.append(self._snapshot(t, last_type1, end))
             self._advance_to(t)
+            if cap is not None and not t % CUT_EVERY and self._beyond(t, end, cap):
+                raise _Cut(self.least_budget)
             word = self.pick(t)
             if not word and self._stuck(t):
                 raise ScheduleError(
@@ -457,7 +521,8 @@ class _ListScheduler:
                                     self.ready_at, self.remaining, self.landing)),
                 *(list(h) for h in (self.ready["add"], self.ready["mul"],
                                     self.ready["output"], self.unread, self.in_flight,
-                                    self.landings, self.releases)))
+                                    self.landings, self.releases)),
+                [list(row) for row in self.left])
 
     def resume(self, source: _ListScheduler) -> None:
         """Start from the last snapshot of `source`, a run with the same heights and tie at
@@ -467,7 +532,8 @@ class _ListScheduler:
         kept = source.snapshots or []
         i = max(j for j, snap in enumerate(kept) if snap[1] <= self.value_budget)
         (_, self.least_budget, self.clock, self.occupied, self.last_landing, cycle, readers_left,
-         operands_left, ready_at, remaining, landing, *heaps) = kept[i]
+         operands_left, ready_at, remaining, landing, *heaps, left) = kept[i]
+        self.left = [list(row) for row in left]
         self.cycle, self.readers_left, self.operands_left = (
             dict(cycle), dict(readers_left), dict(operands_left))
         self.ready_at, self.remaining, self.landing = (
@@ -726,6 +792,28 @@ class _ListScheduler:
                 for kind in UNITS}
         return max(left.values()) < max(self.remaining[k] for k in UNITS)
 
+    def _beyond(self, t: int, end: int, cap: int) -> bool:
+        """Is every end of this run, from the start of cycle t on, longer than `cap`?
+        The nodes still to issue whose height (`bounds.heights`)
+        exceeds b issue in [t, L - b) of a body of length L, one word a cycle: so L >= t +
+        b + their words (max(adds, multiplies) + IB reads; with b = 0 and the OB writes,
+        max(IB reads, OB writes)), the head-tail bound of docs/scheduling.md on what is
+        left; and L >= `end`, the length so far."""
+        remaining = self.remaining
+        bound = t + max(remaining["add"], remaining["mul"]) + max(remaining["input"],
+                                                                  remaining["output"])
+        if bound <= cap and end <= cap:
+            adds, muls, reads = self.left
+            a = m = i = 0
+            for level, h in enumerate(self.tall):
+                a += adds[level]
+                m += muls[level]
+                i += reads[level]
+                if a or m or i:
+                    bound = max(bound, t + h - 1 + max(a, m) + i)
+            return bound > cap
+        return True
+
     def _stuck(self, t: int) -> bool:
         """Nothing fits now and nothing in flight can change that."""
         return not self.in_flight and not self.releases and self.last_landing < t
@@ -755,6 +843,9 @@ class _ListScheduler:
         kind = self.kind[n]
         self.cycle[n] = t
         self.remaining[kind] -= 1
+        if kind != "output":
+            row, level = self.place[n]
+            self.left[row][level] -= 1
         if self.order:
             self.furthest = max(self.furthest, self.position[n])
             while self.head < len(self.order) and self.order[self.head] in self.cycle:
