@@ -40,7 +40,6 @@ from __future__ import annotations
 import bisect
 import heapq
 import sys
-from collections import Counter
 from dataclasses import dataclass, replace
 from functools import cached_property
 
@@ -65,6 +64,9 @@ CUT_EVERY = 8
 
 UNITS = ("add", "mul")
 """The ops of a type-1 word: one on the AU, one on the MU."""
+
+LEVEL_ROWS = {"add": 0, "mul": 1, "input": 2}
+"""The rows of `_Shape.levels`: the kinds `_ListScheduler._beyond` counts by height."""
 
 PRESSURE_MARGIN = len(UNITS)
 """The budget binds when fewer registers are free than one type-1 word can claim."""
@@ -188,19 +190,42 @@ class _Shape:
                    reference_profile(g, order), order, writes, offset, latency)
 
     @cached_property
-    def levels(self) -> tuple[dict[int, tuple[int, int]], list[int], list[list[int]]]:
-        """The tables of `_ListScheduler._beyond`: each add, multiply and input's (row,
-        level), the row 0 for adds, 1 for multiplies, 2 for inputs, the level its place
-        among the distinct heights (`tail`), tallest first; those heights; and the count
-        of each row's nodes at each level."""
-        rows = {"add": 0, "mul": 1, "input": 2}
-        tall = sorted({h for n, h in self.tail.items() if self.kind[n] in rows}, reverse=True)
+    def levels(self) -> tuple[list[int], list[list[int]]]:
+        """The tables of `_ListScheduler._beyond`: the distinct heights (`tail`) of the
+        adds, multiplies and inputs, tallest first, and the count of each kind's nodes
+        (rows: `LEVEL_ROWS`) at each of those heights."""
+        tall = sorted({h for n, h in self.tail.items() if self.kind[n] in LEVEL_ROWS},
+                      reverse=True)
+        counts = [[0] * len(tall) for _ in LEVEL_ROWS]
+        for row, level in self.places.values():
+            counts[row][level] += 1
+        return tall, counts
+
+    @cached_property
+    def places(self) -> dict[int, tuple[int, int]]:
+        """Each add, multiply and input's (row, level) in `levels`."""
+        tall = sorted({h for n, h in self.tail.items() if self.kind[n] in LEVEL_ROWS},
+                      reverse=True)
         level = {h: i for i, h in enumerate(tall)}
-        place = {n: (rows[k], level[self.tail[n]]) for n, k in self.kind.items() if k in rows}
-        counts = [[0] * len(tall) for _ in rows]
-        for row, i in place.values():
-            counts[row][i] += 1
-        return place, tall, counts
+        return {n: (LEVEL_ROWS[k], level[self.tail[n]])
+                for n, k in self.kind.items() if k in LEVEL_ROWS}
+
+    @cached_property
+    def facts(self) -> dict[int, tuple]:
+        """What `_ListScheduler._issue` reads of a node, in one lookup: its kind, its place
+        in `levels` (None for an output), value operands, whether it writes a register,
+        write offset (0 if not), readers and latency."""
+        places = self.places
+        return {n: (k, places.get(n), self.operands[n], self.writes[n], self.offset.get(n, 0),
+                    self.readers[n], self.latency[n]) for n, k in self.kind.items()}
+
+    @cached_property
+    def counts(self) -> dict[str, int]:
+        """Nodes of each scheduled kind."""
+        counts = dict.fromkeys(("input", "add", "mul", "output"), 0)
+        for k in self.kind.values():
+            counts[k] += 1
+        return counts
 
     @cached_property
     def profile_max(self) -> _RangeMax:
@@ -456,7 +481,7 @@ class _ListScheduler:
         self.readers_left, self.operands_left = dict(readers_left), dict(operands_left)
         self.ready_at = dict.fromkeys(self.kind, 0)
         self.latency = shape.latency
-        self.remaining = Counter(self.kind.values())
+        self.remaining = dict(shape.counts)
         self.cycle: dict[int, int] = {}
         self.ready: dict[str, list] = {"add": [], "mul": [], "output": []}
         self.unread = [(self.rank[n], n) for n in inputs]
@@ -470,7 +495,9 @@ class _ListScheduler:
         self.binds: bool | None = None  # `_binding()` in the current cycle, once asked
         self.clock = (0, -1, 1)  # `schedule`'s cycle, last type-1 word and end, at start
         self.cap: int | None = None  # stop once the length provably exceeds it (`_beyond`)
-        self.place, self.tall, counts = shape.levels
+        self.bus_waits = False  # did a candidate of this cycle's pick wait for a bus slot?
+        self.facts = shape.facts
+        self.tall, counts = shape.levels
         self.left = [list(row) for row in counts]  # `levels` counts of unissued nodes
         self.snapshots: list[tuple] | None = None  # `_snapshot`s, when kept (`_run`)
         self.result: tuple[dict[int, int], int] | None = None  # `schedule`'s, once done
@@ -510,9 +537,30 @@ class _ListScheduler:
                                     f"{self.value_budget} registers left after the constants")
             if word:
                 end = max(end, t + 1)
-            t += 1
+                t += 1
+            else:
+                t = self._idle_until(t)
         self.result = self.cycle, max(end, last_type1 + 2)
         return self.result
+
+    def _idle_until(self, t: int) -> int:
+        """The next cycle whose pick may differ from the empty pick of cycle t: when no
+        candidate waited for a bus slot (`bus_waits`), nothing a pick reads changes
+        until a node becomes ready, a write lands or a register frees (or the run
+        becomes `_stuck`), so the cycles before are empty too; they are skipped up to
+        the next cycle that takes a snapshot or checks `_beyond`, so every decision,
+        snapshot and check is that of the run going one cycle at a time."""
+        if self.bus_waits:
+            return t + 1
+        soon = [u for u in (self.in_flight and self.in_flight[0][0],
+                            self.landings and self.landings[0],
+                            self.releases and self.releases[0], self.last_landing + 1)
+                if u and u > t]
+        if self.snapshots is not None:
+            soon.append(t + SNAPSHOT_EVERY - t % SNAPSHOT_EVERY)
+        if self.cap is not None:
+            soon.append(t + CUT_EVERY - t % CUT_EVERY)
+        return min(soon, default=t + 1)
 
     def _snapshot(self, t: int, last_type1: int, end: int) -> tuple:
         """The run's state at the start of cycle t (before `_advance_to`), for `resume`."""
@@ -537,7 +585,7 @@ class _ListScheduler:
         self.cycle, self.readers_left, self.operands_left = (
             dict(cycle), dict(readers_left), dict(operands_left))
         self.ready_at, self.remaining, self.landing = (
-            dict(ready_at), Counter(remaining), dict(landing))
+            dict(ready_at), dict(remaining), dict(landing))
         adds, muls, outputs, unread, in_flight, landings, releases = (list(h) for h in heaps)
         self.ready = {"add": adds, "mul": muls, "output": outputs}
         self.unread, self.in_flight, self.landings, self.releases = (
@@ -550,6 +598,7 @@ class _ListScheduler:
         rather than run a lone op, else run a balanced lone op rather than only write.
         (The "pressure" strategy reads inputs only when no add or multiply can issue.)"""
         self.binds = True if self.always_binding else None
+        self.bus_waits = False
         type1, type2 = self._type1_word(t), self._type2_word(t)
         if not type1 or not type2:
             return type1 or type2
@@ -572,6 +621,7 @@ class _ListScheduler:
         """Could n, a ready op or an unread input (its operands are readable at t), issue
         at t beside `word`: a bus slot, registers?"""
         if not self._bus_free(n, word, t):
+            self.bus_waits = True
             return False
         registers = self.occupied + self._net([*word, n])
         if registers > self.value_budget:  # `_fits`, written out
@@ -640,7 +690,10 @@ class _ListScheduler:
             else:
                 for a in mine:
                     registers -= left[a] == 1
-            if writes >= self.rf_writes or registers > self.value_budget:
+            if writes >= self.rf_writes:
+                self.bus_waits = True
+                return None
+            if registers > self.value_budget:
                 return None
             if registers > self.least_budget:
                 self.least_budget = registers
@@ -679,7 +732,10 @@ class _ListScheduler:
         if best is None or most is None:  # both set by the first fitting candidate
             return None
         self._fits(claimed + most)
-        return best if self._bus_free(best, word, t) else None
+        if self._bus_free(best, word, t):
+            return best
+        self.bus_waits = True
+        return None
 
     def _top(self, heap: list) -> int | None:
         """The heap's first unissued node (the first inside the window, if there is one:
@@ -840,25 +896,24 @@ class _ListScheduler:
             heapq.heappush(self.ready[kind], (key, n))
 
     def _issue(self, n: int, t: int) -> None:
-        kind = self.kind[n]
+        kind, place, operands, writes, offset, readers, latency = self.facts[n]
         self.cycle[n] = t
         self.remaining[kind] -= 1
-        if kind != "output":
-            row, level = self.place[n]
-            self.left[row][level] -= 1
+        if place is not None:
+            self.left[place[0]][place[1]] -= 1
         if self.order:
             self.furthest = max(self.furthest, self.position[n])
             while self.head < len(self.order) and self.order[self.head] in self.cycle:
                 self.head += 1
             self.limit = None
         left = self.readers_left
-        for a in self.operands[n]:
+        for a in operands:
             left[a] -= 1
             if not left[a]:
                 self.occupied -= 1
-        if not self.writes[n]:
+        if not writes:
             return
-        writes_at = t + self.offset[n]
+        writes_at = t + offset
         if self.count_from_write:
             heapq.heappush(self.landings, writes_at)
         else:
@@ -866,10 +921,9 @@ class _ListScheduler:
         self.landing[writes_at] = self.landing.get(writes_at, 0) + 1
         if writes_at > self.last_landing:
             self.last_landing = writes_at
-        readers = self.readers[n]
         if not readers:
             heapq.heappush(self.releases, writes_at + 1)
-        available = t + self.latency[n]
+        available = t + latency
         operands_left, ready_at = self.operands_left, self.ready_at
         for u in readers:
             operands_left[u] -= 1
