@@ -499,6 +499,7 @@ class _ListScheduler:
         self.facts = shape.facts
         self.tall, counts = shape.levels
         self.left = [list(row) for row in counts]  # `levels` counts of unissued nodes
+        self.first_level = 0  # no level before it has a node left (`_beyond`)
         self.snapshots: list[tuple] | None = None  # `_snapshot`s, when kept (`_run`)
         self.result: tuple[dict[int, int], int] | None = None  # `schedule`'s, once done
         for n in sources:
@@ -599,7 +600,12 @@ class _ListScheduler:
         (The "pressure" strategy reads inputs only when no add or multiply can issue.)"""
         self.binds = True if self.always_binding else None
         self.bus_waits = False
-        type1, type2 = self._type1_word(t), self._type2_word(t)
+        type1: list[int] = []
+        for unit in UNITS:  # the type-1 word
+            best = self._best_ready(unit, type1, t)
+            if best is not None:
+                type1.append(best)
+        type2 = self._type2_word(t)
         if not type1 or not type2:
             return type1 or type2
         if self._binding():
@@ -613,7 +619,7 @@ class _ListScheduler:
             return type1 if slack1 < slack2 else type2
         if len(type1) == len(UNITS):
             return type1
-        if any(self.kind[n] == "input" for n in type2):
+        if self.kind[type2[-1]] == "input":  # an unread input goes last (`_type2_word`)
             return type2
         return type1 if self._balanced(type1) else type2
 
@@ -641,14 +647,6 @@ class _ListScheduler:
         return writes < self.rf_writes
 
     # ---------------------------------------------------------------- candidate words
-
-    def _type1_word(self, t: int) -> list[int]:
-        word: list[int] = []
-        for kind in UNITS:
-            best = self._best_ready(kind, word, t)
-            if best is not None:
-                word.append(best)
-        return word
 
     def _type2_word(self, t: int) -> list[int]:
         word = []
@@ -840,13 +838,22 @@ class _ListScheduler:
         return net
 
     def _slack(self, word: list[int], t: int) -> int:
-        return self.aim - t - max([self.height[n] for n in word])
+        height = self.height
+        tallest = height[word[0]]
+        for n in word:
+            if height[n] > tallest:
+                tallest = height[n]
+        return self.aim - t - tallest
 
     def _balanced(self, word: list[int]) -> bool:
         """Does `word` shrink the larger of the remaining add and multiply counts?"""
-        left = {kind: self.remaining[kind] - sum(self.kind[n] == kind for n in word)
-                for kind in UNITS}
-        return max(left.values()) < max(self.remaining[k] for k in UNITS)
+        adds, muls = self.remaining["add"], self.remaining["mul"]
+        most = max(adds, muls)
+        for n in word:
+            kind = self.kind[n]
+            adds -= kind == "add"
+            muls -= kind == "mul"
+        return max(adds, muls) < most
 
     def _beyond(self, t: int, end: int, cap: int) -> bool:
         """Is every end of this run, from the start of cycle t on, longer than `cap`?
@@ -854,21 +861,32 @@ class _ListScheduler:
         exceeds b issue in [t, L - b) of a body of length L, one word a cycle: so L >= t +
         b + their words (max(adds, multiplies) + IB reads; with b = 0 and the OB writes,
         max(IB reads, OB writes)), the head-tail bound of docs/scheduling.md on what is
-        left; and L >= `end`, the length so far."""
+        left; and L >= `end`, the length so far.  The heights are tried tallest first,
+        from the tallest left (`first_level`), until no lower one can exceed `cap`: their
+        words are at most those of all that is left."""
         remaining = self.remaining
-        bound = t + max(remaining["add"], remaining["mul"]) + max(remaining["input"],
-                                                                  remaining["output"])
-        if bound <= cap and end <= cap:
-            adds, muls, reads = self.left
-            a = m = i = 0
-            for level, h in enumerate(self.tall):
-                a += adds[level]
-                m += muls[level]
-                i += reads[level]
-                if a or m or i:
-                    bound = max(bound, t + h - 1 + max(a, m) + i)
-            return bound > cap
-        return True
+        adds_left, muls_left, reads_left = (remaining["add"], remaining["mul"],
+                                            remaining["input"])
+        if (end > cap or t + max(adds_left, muls_left) + max(reads_left, remaining["output"])
+                > cap):
+            return True
+        adds, muls, reads = self.left
+        tall, first = self.tall, self.first_level
+        while first < len(tall) and not (adds[first] or muls[first] or reads[first]):
+            first += 1
+        self.first_level = first
+        most = t - 1 + max(adds_left, muls_left) + reads_left  # less the height
+        a = m = i = 0
+        for level in range(first, len(tall)):
+            h = tall[level]
+            if h + most <= cap:
+                return False
+            a += adds[level]
+            m += muls[level]
+            i += reads[level]
+            if t + h - 1 + max(a, m) + i > cap:
+                return True
+        return False
 
     def _stuck(self, t: int) -> bool:
         """Nothing fits now and nothing in flight can change that."""
@@ -878,8 +896,17 @@ class _ListScheduler:
 
     def _advance_to(self, t: int) -> None:
         in_flight, landings, releases = self.in_flight, self.landings, self.releases
-        while in_flight and in_flight[0][0] <= t:
-            self._make_ready(heapq.heappop(in_flight)[1])
+        if in_flight and in_flight[0][0] <= t:
+            if self.order:
+                while in_flight and in_flight[0][0] <= t:
+                    self._make_ready(heapq.heappop(in_flight)[1])
+            else:  # `_make_ready`, written out
+                kind, ready, rank, ready_at = self.kind, self.ready, self.rank, self.ready_at
+                while in_flight and in_flight[0][0] <= t:
+                    n = heapq.heappop(in_flight)[1]
+                    k = kind[n]
+                    heapq.heappush(ready[k], (((ready_at[n], n) if k == "output" else rank[n]),
+                                              n))
         while landings and landings[0] <= t:
             heapq.heappop(landings)
             self.occupied += 1
