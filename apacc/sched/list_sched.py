@@ -466,6 +466,9 @@ class _ListScheduler:
         self.lazy_reads = strategy == "pressure"
         self.order = shape.order if strategy == "window" else []
         self.position = {n: i for i, n in enumerate(self.order)}
+        self.spots: dict[str, list[int]] = {  # "window": positions in the sorted lists
+            "add": [], "mul": [], "output": [],
+            "input": sorted(self.position[n] for n in shape.start[2]) if self.order else []}
         self.head = 0  # the first unissued node of `order`
         self.furthest = -1  # the furthest position of `order` issued
         self.limit: int | None = None  # `_window_limit`, until the next issue
@@ -650,7 +653,7 @@ class _ListScheduler:
 
     def _type2_word(self, t: int) -> list[int]:
         word = []
-        output, unread = self._top(self.ready["output"]), self._top(self.unread)
+        output, unread = self._top(self.ready["output"], "output"), self._top(self.unread, "input")
         if output is not None:
             word.append(output)
         if unread is not None and self._can_issue(unread, word, t):
@@ -662,7 +665,7 @@ class _ListScheduler:
         holding at most the add); when the budget binds, `_freeing_most`."""
         heap = self.ready[kind]
         if self.order:
-            top = self._top(heap)
+            top = self._top(heap, kind)
         else:  # `_top`, written out
             cycle = self.cycle
             while heap and heap[0][1] in cycle:
@@ -735,21 +738,27 @@ class _ListScheduler:
         self.bus_waits = True
         return None
 
-    def _top(self, heap: list) -> int | None:
+    def _top(self, heap: list, kind: str) -> int | None:
         """The heap's first unissued node (the first inside the window, if there is one:
-        for "window" the heaps are sorted lists, read from the front)."""
+        for "window" the heaps are sorted lists, read from the front; `kind`: of the heap's
+        nodes, whose positions `spots` keeps)."""
         cycle = self.cycle
         if not self.order:
             while heap and heap[0][1] in cycle:
                 heapq.heappop(heap)
             return heap[0][1] if heap else None
-        while heap and heap[0][1] in cycle:
-            del heap[0]
         if self.limit is None:
             self.limit = self._window_limit()
         head, limit, position = self.head, self.limit, self.position
-        for _, n in heap:  # `_inside`, written out
-            if n not in cycle and (position[n] <= limit or position[n] == head):
+        spots = self.spots[kind]
+        if not spots:
+            return None
+        if spots[0] > limit:  # only the head may issue
+            i = bisect.bisect_left(spots, head)
+            return self.order[head] if i < len(spots) and spots[i] == head else None
+        for _, n in heap:  # `_inside`, written out (no issued node is left: `_issue`)
+            p = position[n]
+            if p <= limit or p == head:
                 return n
         return None
 
@@ -919,6 +928,7 @@ class _ListScheduler:
         key = (self.ready_at[n], n) if kind == "output" else self.rank[n]
         if self.order:
             bisect.insort(self.ready[kind], (key, n))
+            bisect.insort(self.spots[kind], self.position[n])
         else:
             heapq.heappush(self.ready[kind], (key, n))
 
@@ -933,6 +943,11 @@ class _ListScheduler:
             while self.head < len(self.order) and self.order[self.head] in self.cycle:
                 self.head += 1
             self.limit = None
+            waiting = self.unread if kind == "input" else self.ready[kind]  # sorted lists
+            key = (self.ready_at[n], n) if kind == "output" else self.rank[n]
+            del waiting[bisect.bisect_left(waiting, (key, n))]
+            spots = self.spots[kind]
+            del spots[bisect.bisect_left(spots, self.position[n])]
         left = self.readers_left
         for a in operands:
             left[a] -= 1
