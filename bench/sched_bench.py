@@ -12,10 +12,12 @@ the default pass pipeline).  Times are wall-clock seconds on this machine; the g
 
 `--programs`: the list scheduler's own time per program (the examples, `--no-fold`,
 examples/capacity/ and `apacc gen` of each built-in robot): every block graph the compiler
-hands `list_schedule`, timed alone (CPU seconds, the best of --repeat).  With
-`--against REV`, apacc/sched/list_sched.py of that git revision runs on the same graphs
-beside it: its time, the speed-up, and whether both give the same schedule (length and
-every cycle) and the same error, call by call.
+hands `list_schedule`, timed alone (CPU seconds, the best of --repeat), and the cycles
+its runs simulated (`_ListScheduler.pick` calls, a count of the work that does not
+depend on the machine's load).  With `--against REV`, apacc/sched/list_sched.py of that
+git revision runs on the same graphs beside it: its time and cycles, the speed-up, and
+whether both give the same schedule (length and every cycle) and the same error, call by
+call.
 """
 
 from __future__ import annotations
@@ -172,6 +174,29 @@ def timed(module, calls: list[tuple], repeat: int) -> tuple[float, list]:
     return best, outcomes
 
 
+def picks(module, calls: list[tuple]) -> int:
+    """Cycles the runs of `module.list_schedule` simulate on `calls` (its picks), counted
+    in a round of their own so that the count costs the timed rounds nothing."""
+    from unittest import mock
+
+    from apacc.errors import ScheduleError
+
+    count = [0]
+    real = module._ListScheduler.pick
+
+    def pick(self, t):
+        count[0] += 1
+        return real(self, t)
+
+    with mock.patch.object(module._ListScheduler, "pick", pick):
+        for g, machine, registers in calls:
+            try:
+                module.list_schedule(g, machine, registers)
+            except ScheduleError:
+                pass
+    return count[0]
+
+
 def program_rows(only: str, against: str | None, repeat: int) -> list[dict]:
     import apacc.sched.list_sched as current
 
@@ -183,10 +208,12 @@ def program_rows(only: str, against: str | None, repeat: int) -> list[dict]:
         calls = block_graphs(text, name, options)
         after_s, outcome = timed(current, calls, repeat)
         ops = sum(ir.op(g, n) in ("add", "mul") for g, _, _ in calls for n in g.nodes)
-        row = {"program": name, "blocks": len(calls), "ops": ops, "list_s": round(after_s, 3)}
+        row = {"program": name, "blocks": len(calls), "ops": ops, "list_s": round(after_s, 3),
+               "cycles": picks(current, calls)}
         if before is not None:
             before_s, old = timed(before, calls, repeat)
-            row.update(before_s=round(before_s, 3), same=old == outcome)
+            row.update(before_s=round(before_s, 3), same=old == outcome,
+                       before_cycles=picks(before, calls))
         rows.append(row)
         print(program_table(rows[-1:], against).splitlines()[2], flush=True)
     return rows
@@ -194,25 +221,29 @@ def program_rows(only: str, against: str | None, repeat: int) -> list[dict]:
 
 def program_table(rows: list[dict], against: str | None) -> str:
     head = f"| {'program':<34} | blocks |   ops |"
-    head += f" {against or 'before'} s | after s | speed-up | same |" if against else " list s |"
+    head += (f" {against or 'before'} s | after s | speed-up |   cycles before |  after |"
+             " same |" if against else " list s |  cycles |")
     lines = [head, "|" + "|".join("-" * len(c) for c in head.split("|")[1:-1]) + "|"]
-    for r in rows:
+    for r in [*rows, total_row(rows, against)] if rows else rows:
         line = f"| {r['program']:<34} | {r['blocks']:>6} | {r['ops']:>5} |"
         if against:
             line += (f" {r['before_s']:>{len(against) + 2}.2f} | {r['list_s']:>7.2f} | "
                      f"{r['before_s'] / max(r['list_s'], 1e-9):>7.2f}x | "
+                     f"{r['before_cycles']:>15,} | {r['cycles']:>6,} | "
                      f"{'yes' if r['same'] else 'NO':>4} |")
         else:
-            line += f" {r['list_s']:>6.2f} |"
+            line += f" {r['list_s']:>6.2f} | {r['cycles']:>7,} |"
         lines.append(line)
-    if against and rows:
-        total_before = sum(r["before_s"] for r in rows)
-        total_after = sum(r["list_s"] for r in rows)
-        lines.append(f"| {'total':<34} | {sum(r['blocks'] for r in rows):>6} | "
-                     f"{sum(r['ops'] for r in rows):>5} | {total_before:>{len(against) + 2}.2f} | "
-                     f"{total_after:>7.2f} | {total_before / max(total_after, 1e-9):>7.2f}x | "
-                     f"{'yes' if all(r['same'] for r in rows) else 'NO':>4} |")
     return "\n".join(lines)
+
+
+def total_row(rows: list[dict], against: str | None) -> dict:
+    """The sums of `rows`, as one more row."""
+    total = {"program": "total", "same": all(r.get("same", True) for r in rows)}
+    keys = ["blocks", "ops", "list_s", "cycles"]
+    keys += ["before_s", "before_cycles"] if against else []
+    total.update({k: sum(r[k] for r in rows) for k in keys})
+    return total
 
 
 def main() -> int:
