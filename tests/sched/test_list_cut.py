@@ -1,7 +1,8 @@
-"""Runs the list scheduler stops early (apacc/sched/list_sched.py, `_ListScheduler._beyond`,
-`_best_run`'s `cap`): a run stopped because it cannot win changes no schedule, no error
-and no register count, whatever the graph, the budget and the machine; and the lower
-bound a stopped run relied on holds for every run made to its end."""
+"""Work the list scheduler leaves out (apacc/sched/list_sched.py): runs stopped early
+because they cannot win (`_ListScheduler._beyond`, `_best_run`'s `cap`) and idle cycles
+skipped (`_ListScheduler._idle_until`) change no schedule, no error and no register
+count, whatever the graph, the budget and the machine; and the lower bound a stopped run
+relied on holds for every run made to its end."""
 
 from unittest import mock
 
@@ -108,3 +109,27 @@ def test_the_bound_a_stop_relies_on_holds_at_every_cycle_of_every_finished_run(g
                 checked = list_sched._ListScheduler(shape, values, strategy, height, {})
                 checked.cap = length
                 assert checked.schedule()[1] == length
+
+
+def one_cycle_at_a_time(self, t):
+    return t + 1
+
+
+@settings(max_examples=60, deadline=None)
+@given(graphs(max_ops=160), st.integers(0, 60),
+       st.sampled_from([APAC, Machine(rf_writes_per_cycle=1), Machine(mu_stages=7)]))
+def test_skipping_idle_cycles_changes_no_schedule(g, spare, machine):
+    registers = min(machine.registers, len(ir.constants(g)) + spare)
+    skips = [0]
+    real = list_sched._ListScheduler._idle_until
+
+    def idle_until(self, t):
+        after = real(self, t)
+        skips[0] += after > t + 1
+        return after
+
+    with mock.patch.object(list_sched._ListScheduler, "_idle_until", idle_until):
+        skipped = outcome(g, machine, registers)
+    with mock.patch.object(list_sched._ListScheduler, "_idle_until", one_cycle_at_a_time):
+        assert outcome(g, machine, registers) == skipped
+    event(f"skips: {min(skips[0], 3)}{'+' if skips[0] >= 3 else ''}")
