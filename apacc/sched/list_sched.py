@@ -501,6 +501,7 @@ class _ListScheduler:
         self.bus_waits = False  # did a candidate of this cycle's pick wait for a bus slot?
         self.facts = shape.facts
         self.tall, counts = shape.levels
+        self.tail = shape.tail
         self.left = [list(row) for row in counts]  # `levels` counts of unissued nodes
         self.first_level = 0  # no level before it has a node left (`_beyond`)
         self.snapshots: list[tuple] | None = None  # `_snapshot`s, when kept (`_run`)
@@ -870,7 +871,8 @@ class _ListScheduler:
         exceeds b issue in [t, L - b) of a body of length L, one word a cycle: so L >= t +
         b + their words (max(adds, multiplies) + IB reads; with b = 0 and the OB writes,
         max(IB reads, OB writes)), the head-tail bound of docs/scheduling.md on what is
-        left; and L >= `end`, the length so far.  The heights are tried tallest first,
+        left; L >= r + height for a node in flight, ready at r; and L >= `end`, the length
+        so far.  The heights are tried tallest first,
         from the tallest left (`first_level`), until no lower one can exceed `cap`: their
         words are at most those of all that is left."""
         remaining = self.remaining
@@ -879,6 +881,10 @@ class _ListScheduler:
         if (end > cap or t + max(adds_left, muls_left) + max(reads_left, remaining["output"])
                 > cap):
             return True
+        tail = self.tail
+        for ready, n in self.in_flight:  # n issues at `ready` at the soonest
+            if ready + tail[n] > cap:
+                return True
         adds, muls, reads = self.left
         tall, first = self.tall, self.first_level
         while first < len(tall) and not (adds[first] or muls[first] or reads[first]):
