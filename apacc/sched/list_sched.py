@@ -190,30 +190,32 @@ class _Shape:
                    reference_profile(g, order), order, writes, offset, latency)
 
     @cached_property
-    def levels(self) -> tuple[list[int], list[list[int]]]:
-        """The tables of `_ListScheduler._beyond`: the distinct heights (`tail`) of the
-        adds, multiplies and inputs, tallest first, and the count of each kind's nodes
-        (rows: `LEVEL_ROWS`) at each of those heights."""
-        tall = sorted({h for n, h in self.tail.items() if self.kind[n] in LEVEL_ROWS},
+    def tall(self) -> list[int]:
+        """The distinct heights (`tail`) of the adds, multiplies and inputs, tallest
+        first: the levels of `_ListScheduler._beyond`."""
+        return sorted({h for n, h in self.tail.items() if self.kind[n] in LEVEL_ROWS},
                       reverse=True)
-        counts = [[0] * len(tall) for _ in LEVEL_ROWS]
-        for row, level in self.places.values():
-            counts[row][level] += 1
-        return tall, counts
 
     @cached_property
     def places(self) -> dict[int, tuple[int, int]]:
-        """Each add, multiply and input's (row, level) in `levels`."""
-        tall = sorted({h for n, h in self.tail.items() if self.kind[n] in LEVEL_ROWS},
-                      reverse=True)
-        level = {h: i for i, h in enumerate(tall)}
+        """Each add, multiply and input's (row, level): its `LEVEL_ROWS` row and the
+        place of its height in `tall`."""
+        level = {h: i for i, h in enumerate(self.tall)}
         return {n: (LEVEL_ROWS[k], level[self.tail[n]])
                 for n, k in self.kind.items() if k in LEVEL_ROWS}
 
     @cached_property
+    def levels(self) -> list[list[int]]:
+        """Nodes of each row at each level (`places`)."""
+        counts = [[0] * len(self.tall) for _ in LEVEL_ROWS]
+        for row, level in self.places.values():
+            counts[row][level] += 1
+        return counts
+
+    @cached_property
     def facts(self) -> dict[int, tuple]:
         """What `_ListScheduler._issue` reads of a node, in one lookup: its kind, its place
-        in `levels` (None for an output), value operands, whether it writes a register,
+        (`places`; None for an output), value operands, whether it writes a register,
         write offset (0 if not), readers and latency."""
         places = self.places
         return {n: (k, places.get(n), self.operands[n], self.writes[n], self.offset.get(n, 0),
@@ -500,9 +502,8 @@ class _ListScheduler:
         self.cap: int | None = None  # stop once the length provably exceeds it (`_beyond`)
         self.bus_waits = False  # did a candidate of this cycle's pick wait for a bus slot?
         self.facts = shape.facts
-        self.tall, counts = shape.levels
-        self.tail = shape.tail
-        self.left = [list(row) for row in counts]  # `levels` counts of unissued nodes
+        self.tall, self.tail = shape.tall, shape.tail
+        self.left = [list(row) for row in shape.levels]  # `levels` of the unissued nodes
         self.first_level = 0  # no level before it has a node left (`_beyond`)
         self.snapshots: list[tuple] | None = None  # `_snapshot`s, when kept (`_run`)
         self.result: tuple[dict[int, int], int] | None = None  # `schedule`'s, once done
