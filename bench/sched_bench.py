@@ -221,18 +221,18 @@ def program_rows(only: str, against: str | None, repeat: int) -> list[dict]:
 
 def program_table(rows: list[dict], against: str | None) -> str:
     head = f"| {'program':<34} | blocks |   ops |"
-    head += (f" {against or 'before'} s | after s | speed-up |   cycles before |  after |"
-             " same |" if against else " list s |  cycles |")
+    head += (f" {against or 'before'} s | after s | speed-up | cycles before |     after |"
+             " same |" if against else " list s |    cycles |")
     lines = [head, "|" + "|".join("-" * len(c) for c in head.split("|")[1:-1]) + "|"]
     for r in [*rows, total_row(rows, against)] if rows else rows:
         line = f"| {r['program']:<34} | {r['blocks']:>6} | {r['ops']:>5} |"
         if against:
             line += (f" {r['before_s']:>{len(against) + 2}.2f} | {r['list_s']:>7.2f} | "
                      f"{r['before_s'] / max(r['list_s'], 1e-9):>7.2f}x | "
-                     f"{r['before_cycles']:>15,} | {r['cycles']:>6,} | "
+                     f"{r['before_cycles']:>13,} | {r['cycles']:>9,} | "
                      f"{'yes' if r['same'] else 'NO':>4} |")
         else:
-            line += f" {r['list_s']:>6.2f} | {r['cycles']:>7,} |"
+            line += f" {r['list_s']:>6.2f} | {r['cycles']:>9,} |"
         lines.append(line)
     return "\n".join(lines)
 
