@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import bisect
 import heapq
-from collections import Counter
+import sys
 from dataclasses import dataclass, replace
 from functools import cached_property
 
@@ -58,8 +58,15 @@ from apacc.sched.schedule import Schedule
 SNAPSHOT_EVERY = 32
 """A run kept for forking (`_run`) records its state every this many cycles."""
 
+CUT_EVERY = 8
+"""A run that may be cut short (`_ListScheduler.cap`) checks its lower bound
+(`_ListScheduler._beyond`) every this many cycles."""
+
 UNITS = ("add", "mul")
 """The ops of a type-1 word: one on the AU, one on the MU."""
+
+LEVEL_ROWS = {"add": 0, "mul": 1, "input": 2}
+"""The rows of `_Shape.levels`: the kinds `_ListScheduler._beyond` counts by height."""
 
 PRESSURE_MARGIN = len(UNITS)
 """The budget binds when fewer registers are free than one type-1 word can claim."""
@@ -113,8 +120,8 @@ def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None 
     for variant, tie in variants:  # the shortest, then the fewest registers, then the first
         if length <= bounds.value:
             break
-        try:
-            run = shortest_run(variant, value_budget, top, bounds.value, tie)
+        try:  # a variant longer than `length` loses: its runs may stop there (`shortest_run`)
+            run = shortest_run(variant, value_budget, top, bounds.value, tie, cap=length)
         except ScheduleError:
             continue
         run_key = (run[1], shape.registers(run[0]))
@@ -157,6 +164,7 @@ class _Shape:
     operands: dict[int, list[int]]
     readers: dict[int, list[int]]
     height: dict[int, int]
+    tail: dict[int, int]  # `bounds.heights`, whatever `height` ranks by (`_beyond`)
     profile: list[int]  # `reference_profile`
     order: list[int]  # `reference_order`
     writes: dict[int, bool]  # kind in VALUE_OPS
@@ -177,8 +185,49 @@ class _Shape:
         writes = {n: k in VALUE_OPS for n, k in kind.items()}
         offset = {n: machine.write_offset(k) for n, k in kind.items() if writes[n]}
         latency = {n: machine.latency(k) for n, k in kind.items()}
-        return cls(g, machine, aim, kind, operands, readers, heights(g, machine),
+        tall = heights(g, machine)
+        return cls(g, machine, aim, kind, operands, readers, tall, tall,
                    reference_profile(g, order), order, writes, offset, latency)
+
+    @cached_property
+    def tall(self) -> list[int]:
+        """The distinct heights (`tail`) of the adds, multiplies and inputs, tallest
+        first: the levels of `_ListScheduler._beyond`."""
+        return sorted({h for n, h in self.tail.items() if self.kind[n] in LEVEL_ROWS},
+                      reverse=True)
+
+    @cached_property
+    def places(self) -> dict[int, tuple[int, int]]:
+        """Each add, multiply and input's (row, level): its `LEVEL_ROWS` row and the
+        place of its height in `tall`."""
+        level = {h: i for i, h in enumerate(self.tall)}
+        return {n: (LEVEL_ROWS[k], level[self.tail[n]])
+                for n, k in self.kind.items() if k in LEVEL_ROWS}
+
+    @cached_property
+    def levels(self) -> list[list[int]]:
+        """Nodes of each row at each level (`places`)."""
+        counts = [[0] * len(self.tall) for _ in LEVEL_ROWS]
+        for row, level in self.places.values():
+            counts[row][level] += 1
+        return counts
+
+    @cached_property
+    def facts(self) -> dict[int, tuple]:
+        """What `_ListScheduler._issue` reads of a node, in one lookup: its kind, its place
+        (`places`; None for an output), value operands, whether it writes a register,
+        write offset (0 if not), readers and latency."""
+        places = self.places
+        return {n: (k, places.get(n), self.operands[n], self.writes[n], self.offset.get(n, 0),
+                    self.readers[n], self.latency[n]) for n, k in self.kind.items()}
+
+    @cached_property
+    def counts(self) -> dict[str, int]:
+        """Nodes of each scheduled kind."""
+        counts = dict.fromkeys(("input", "add", "mul", "output"), 0)
+        for k in self.kind.values():
+            counts[k] += 1
+        return counts
 
     @cached_property
     def profile_max(self) -> _RangeMax:
@@ -229,7 +278,7 @@ def ladder(top_least: int, floor: int, reference: int) -> list[int]:
 
 
 def shortest_run(shape: _Shape, value_budget: int, top: int, bound: int,
-                 tie: dict[int, int]) -> tuple[dict[int, int], int]:
+                 tie: dict[int, int], cap: int | None = None) -> tuple[dict[int, int], int]:
     """The shortest run that fits `value_budget` value registers, from a family of runs
     fixed by the graph alone: `_best_run` at the machine's budget `top` and at each
     budget of `ladder` below the least budget that top run depends on.  A run fits
@@ -240,7 +289,13 @@ def shortest_run(shape: _Shape, value_budget: int, top: int, bound: int,
     (`_ListScheduler.least_budget`); ladder budgets at or above it are the same run and
     are skipped.  The search stops when a fitting run meets `bound`; among runs of one
     length the one using the fewest registers wins (ties: the first).  The result's
-    length is the least over the family's runs that fit, whatever the order."""
+    length is the least over the family's runs that fit, whatever the order.
+
+    With `cap`, a result longer than `cap` is of no use to the caller (it raises or
+    returns any such result); the runs below `top` then stop as soon as they cannot
+    beat `cap` or the best length so far (`_best_run`), and the result is the same
+    whenever it is not longer than `cap`.  The run at `top` never stops early: its least
+    budget fixes the ladder."""
     if value_budget < shape.floor:
         raise ScheduleError(f"register budget cannot be met: an operation reads "
                             f"{shape.floor} values and {value_budget} registers are left "
@@ -255,11 +310,15 @@ def shortest_run(shape: _Shape, value_budget: int, top: int, bound: int,
         budget = steps.pop(0)
         if covered is not None and budget >= covered:
             continue
+        lengths = [n for n in (cap, best_key and best_key[0]) if n is not None]
+        limit = None if budget == top else min(lengths, default=sys.maxsize)
         try:
-            run, covered = _best_run(shape, budget, bound, tie, forks)
+            run, covered = _best_run(shape, budget, bound, tie, forks, limit)
         except _Failed as e:
             failure, covered = failure or e.error, e.least
         else:
+            if run is None:  # stopped: longer than `limit`
+                continue
             key = (run[1], shape.registers(run[0]))
             if key[1] <= value_budget and (best_key is None or key < best_key):
                 best, best_key = run, key
@@ -282,12 +341,32 @@ class _Failed(Exception):
         self.error, self.least = error, least
 
 
+class _Cut(Exception):
+    """A run stopped, longer than its cap (`_run`); `least` as in `_best_run`."""
+
+    def __init__(self, least: int):
+        super().__init__(f"stopped; least budget {least}")
+        self.least = least
+
+
 def _best_run(shape: _Shape, budget: int, bound: int, tie: dict[int, int],
-              forks: dict | None = None) -> tuple[tuple[dict[int, int], int], int]:
+              forks: dict | None = None, cap: int | None = None
+              ) -> tuple[tuple[dict[int, int], int] | None, int]:
     """((cycles, length), least budget making the same decisions) at value budget
     `budget`: the shorter of the height run and the justified run (not needed when the
     first meets `bound`) of the first strategy that meets the budget, equally tall ops
-    ranked by `tie`; `_Failed` when none does.  `forks` as in `_run`."""
+    ranked by `tie`; `_Failed` when none does.  `forks` as in `_run`.
+
+    With `cap` (None: every run to its end), the justified run stops as soon as its
+    lower bound (`_ListScheduler._beyond`) shows that it cannot be shorter than the
+    first run, or than `cap` + 1: whatever it would have done, failed or not, the
+    answer is then the first run, or longer than `cap` (None).  The least budget
+    reported is the stopped run's least budget so far: at every budget from there up to
+    `budget`, every run before it and the first run are the same runs, and the
+    justified run makes the same decisions up to that cycle, so it stops there too,
+    with the same answer; skipping those budgets (`shortest_run`'s `covered`) skips
+    nothing the full runs could have given.  (The first run cannot be stopped: a
+    justified run after it may be shorter than `cap` whatever the first run's length.)"""
     failure = None
     least = 0
     for strategy in STRATEGIES:
@@ -299,11 +378,14 @@ def _best_run(shape: _Shape, budget: int, bound: int, tie: dict[int, int],
         least = max(least, first_least)
         if first[1] <= bound:
             return first, least
+        limit = None if cap is None else min(cap, first[1] - 1)
         try:
             again, again_least = _run(shape, budget, strategy,
-                                      justified_heights(shape, *first), tie, forks)
+                                      justified_heights(shape, *first), tie, forks, limit)
         except _Failed as e:
             return first, max(least, e.least)
+        except _Cut as e:  # `again` would not have been shorter than `limit` + 1
+            return (first if cap is None or first[1] <= cap else None), max(least, e.least)
         least = max(least, again_least)
         return (again if again[1] < first[1] else first), least
     assert failure is not None
@@ -311,9 +393,11 @@ def _best_run(shape: _Shape, budget: int, bound: int, tie: dict[int, int],
 
 
 def _run(shape: _Shape, budget: int, strategy: str, height: dict[int, int],
-         tie: dict[int, int], forks: dict | None) -> tuple[tuple[dict[int, int], int], int]:
+         tie: dict[int, int], forks: dict | None, cap: int | None = None
+         ) -> tuple[tuple[dict[int, int], int], int]:
     """((cycles, length), least budget) of one `_ListScheduler` run; `_Failed` when it
-    fails.
+    fails; `_Cut` when it stops with every end it could have longer than `cap`
+    (`_ListScheduler._beyond`).
 
     `forks` (one per tie: `shortest_run`'s runs descend in budget) keeps the last run of
     each strategy, by height and by justified height, and the ranks by height.  A run
@@ -340,6 +424,7 @@ def _run(shape: _Shape, budget: int, strategy: str, height: dict[int, int],
         forks[key] = run
         if height is shape.height:
             forks["rank"] = run.rank
+    run.cap = cap
     try:
         return run.schedule(), run.least_budget
     except ScheduleError as e:
@@ -383,6 +468,9 @@ class _ListScheduler:
         self.lazy_reads = strategy == "pressure"
         self.order = shape.order if strategy == "window" else []
         self.position = {n: i for i, n in enumerate(self.order)}
+        self.spots: dict[str, list[int]] = {  # "window": positions in the sorted lists
+            "add": [], "mul": [], "output": [],
+            "input": sorted(self.position[n] for n in shape.start[2]) if self.order else []}
         self.head = 0  # the first unissued node of `order`
         self.furthest = -1  # the furthest position of `order` issued
         self.limit: int | None = None  # `_window_limit`, until the next issue
@@ -398,7 +486,7 @@ class _ListScheduler:
         self.readers_left, self.operands_left = dict(readers_left), dict(operands_left)
         self.ready_at = dict.fromkeys(self.kind, 0)
         self.latency = shape.latency
-        self.remaining = Counter(self.kind.values())
+        self.remaining = dict(shape.counts)
         self.cycle: dict[int, int] = {}
         self.ready: dict[str, list] = {"add": [], "mul": [], "output": []}
         self.unread = [(self.rank[n], n) for n in inputs]
@@ -411,6 +499,12 @@ class _ListScheduler:
         self.last_landing = -1
         self.binds: bool | None = None  # `_binding()` in the current cycle, once asked
         self.clock = (0, -1, 1)  # `schedule`'s cycle, last type-1 word and end, at start
+        self.cap: int | None = None  # stop once the length provably exceeds it (`_beyond`)
+        self.bus_waits = False  # did a candidate of this cycle's pick wait for a bus slot?
+        self.facts = shape.facts
+        self.tall, self.tail = shape.tall, shape.tail
+        self.left = [list(row) for row in shape.levels]  # `levels` of the unissued nodes
+        self.first_level = 0  # no level before it has a node left (`_beyond`)
         self.snapshots: list[tuple] | None = None  # `_snapshot`s, when kept (`_run`)
         self.result: tuple[dict[int, int], int] | None = None  # `schedule`'s, once done
         for n in sources:
@@ -422,11 +516,14 @@ class _ListScheduler:
         """Issue every node; return (cycle of each node, body length)."""
         t, last_type1, end = self.clock
         kind, readers, offset, snapshots = self.kind, self.readers, self.offset, self.snapshots
+        cap = self.cap
         while len(self.cycle) < len(kind):
             if snapshots is not None and not t % SNAPSHOT_EVERY and (
                     not snapshots or snapshots[-1][0] < t):
                 snapshots.append(self._snapshot(t, last_type1, end))
             self._advance_to(t)
+            if cap is not None and not t % CUT_EVERY and self._beyond(t, end, cap):
+                raise _Cut(self.least_budget)
             word = self.pick(t)
             if not word and self._stuck(t):
                 raise ScheduleError(
@@ -446,9 +543,30 @@ class _ListScheduler:
                                     f"{self.value_budget} registers left after the constants")
             if word:
                 end = max(end, t + 1)
-            t += 1
+                t += 1
+            else:
+                t = self._idle_until(t)
         self.result = self.cycle, max(end, last_type1 + 2)
         return self.result
+
+    def _idle_until(self, t: int) -> int:
+        """The next cycle whose pick may differ from the empty pick of cycle t: when no
+        candidate waited for a bus slot (`bus_waits`), nothing a pick reads changes
+        until a node becomes ready, a write lands or a register frees (or the run
+        becomes `_stuck`), so the cycles before are empty too; they are skipped up to
+        the next cycle that takes a snapshot or checks `_beyond`, so every decision,
+        snapshot and check is that of the run going one cycle at a time."""
+        if self.bus_waits:
+            return t + 1
+        soon = [u for u in (self.in_flight and self.in_flight[0][0],
+                            self.landings and self.landings[0],
+                            self.releases and self.releases[0], self.last_landing + 1)
+                if u and u > t]
+        if self.snapshots is not None:
+            soon.append(t + SNAPSHOT_EVERY - t % SNAPSHOT_EVERY)
+        if self.cap is not None:
+            soon.append(t + CUT_EVERY - t % CUT_EVERY)
+        return min(soon, default=t + 1)
 
     def _snapshot(self, t: int, last_type1: int, end: int) -> tuple:
         """The run's state at the start of cycle t (before `_advance_to`), for `resume`."""
@@ -457,7 +575,8 @@ class _ListScheduler:
                                     self.ready_at, self.remaining, self.landing)),
                 *(list(h) for h in (self.ready["add"], self.ready["mul"],
                                     self.ready["output"], self.unread, self.in_flight,
-                                    self.landings, self.releases)))
+                                    self.landings, self.releases)),
+                [list(row) for row in self.left])
 
     def resume(self, source: _ListScheduler) -> None:
         """Start from the last snapshot of `source`, a run with the same heights and tie at
@@ -467,11 +586,12 @@ class _ListScheduler:
         kept = source.snapshots or []
         i = max(j for j, snap in enumerate(kept) if snap[1] <= self.value_budget)
         (_, self.least_budget, self.clock, self.occupied, self.last_landing, cycle, readers_left,
-         operands_left, ready_at, remaining, landing, *heaps) = kept[i]
+         operands_left, ready_at, remaining, landing, *heaps, left) = kept[i]
+        self.left = [list(row) for row in left]
         self.cycle, self.readers_left, self.operands_left = (
             dict(cycle), dict(readers_left), dict(operands_left))
         self.ready_at, self.remaining, self.landing = (
-            dict(ready_at), Counter(remaining), dict(landing))
+            dict(ready_at), dict(remaining), dict(landing))
         adds, muls, outputs, unread, in_flight, landings, releases = (list(h) for h in heaps)
         self.ready = {"add": adds, "mul": muls, "output": outputs}
         self.unread, self.in_flight, self.landings, self.releases = (
@@ -484,7 +604,13 @@ class _ListScheduler:
         rather than run a lone op, else run a balanced lone op rather than only write.
         (The "pressure" strategy reads inputs only when no add or multiply can issue.)"""
         self.binds = True if self.always_binding else None
-        type1, type2 = self._type1_word(t), self._type2_word(t)
+        self.bus_waits = False
+        type1: list[int] = []
+        for unit in UNITS:  # the type-1 word
+            best = self._best_ready(unit, type1, t)
+            if best is not None:
+                type1.append(best)
+        type2 = self._type2_word(t)
         if not type1 or not type2:
             return type1 or type2
         if self._binding():
@@ -498,7 +624,7 @@ class _ListScheduler:
             return type1 if slack1 < slack2 else type2
         if len(type1) == len(UNITS):
             return type1
-        if any(self.kind[n] == "input" for n in type2):
+        if self.kind[type2[-1]] == "input":  # an unread input goes last (`_type2_word`)
             return type2
         return type1 if self._balanced(type1) else type2
 
@@ -506,6 +632,7 @@ class _ListScheduler:
         """Could n, a ready op or an unread input (its operands are readable at t), issue
         at t beside `word`: a bus slot, registers?"""
         if not self._bus_free(n, word, t):
+            self.bus_waits = True
             return False
         registers = self.occupied + self._net([*word, n])
         if registers > self.value_budget:  # `_fits`, written out
@@ -526,17 +653,9 @@ class _ListScheduler:
 
     # ---------------------------------------------------------------- candidate words
 
-    def _type1_word(self, t: int) -> list[int]:
-        word: list[int] = []
-        for kind in UNITS:
-            best = self._best_ready(kind, word, t)
-            if best is not None:
-                word.append(best)
-        return word
-
     def _type2_word(self, t: int) -> list[int]:
         word = []
-        output, unread = self._top(self.ready["output"]), self._top(self.unread)
+        output, unread = self._top(self.ready["output"], "output"), self._top(self.unread, "input")
         if output is not None:
             word.append(output)
         if unread is not None and self._can_issue(unread, word, t):
@@ -548,7 +667,7 @@ class _ListScheduler:
         holding at most the add); when the budget binds, `_freeing_most`."""
         heap = self.ready[kind]
         if self.order:
-            top = self._top(heap)
+            top = self._top(heap, kind)
         else:  # `_top`, written out
             cycle = self.cycle
             while heap and heap[0][1] in cycle:
@@ -574,7 +693,10 @@ class _ListScheduler:
             else:
                 for a in mine:
                     registers -= left[a] == 1
-            if writes >= self.rf_writes or registers > self.value_budget:
+            if writes >= self.rf_writes:
+                self.bus_waits = True
+                return None
+            if registers > self.value_budget:
                 return None
             if registers > self.least_budget:
                 self.least_budget = registers
@@ -613,23 +735,32 @@ class _ListScheduler:
         if best is None or most is None:  # both set by the first fitting candidate
             return None
         self._fits(claimed + most)
-        return best if self._bus_free(best, word, t) else None
+        if self._bus_free(best, word, t):
+            return best
+        self.bus_waits = True
+        return None
 
-    def _top(self, heap: list) -> int | None:
+    def _top(self, heap: list, kind: str) -> int | None:
         """The heap's first unissued node (the first inside the window, if there is one:
-        for "window" the heaps are sorted lists, read from the front)."""
+        for "window" the heaps are sorted lists, read from the front; `kind`: of the heap's
+        nodes, whose positions `spots` keeps)."""
         cycle = self.cycle
         if not self.order:
             while heap and heap[0][1] in cycle:
                 heapq.heappop(heap)
             return heap[0][1] if heap else None
-        while heap and heap[0][1] in cycle:
-            del heap[0]
         if self.limit is None:
             self.limit = self._window_limit()
         head, limit, position = self.head, self.limit, self.position
-        for _, n in heap:  # `_inside`, written out
-            if n not in cycle and (position[n] <= limit or position[n] == head):
+        spots = self.spots[kind]
+        if not spots:
+            return None
+        if spots[0] > limit:  # only the head may issue
+            i = bisect.bisect_left(spots, head)
+            return self.order[head] if i < len(spots) and spots[i] == head else None
+        for _, n in heap:  # `_inside`, written out (no issued node is left: `_issue`)
+            p = position[n]
+            if p <= limit or p == head:
                 return n
         return None
 
@@ -718,13 +849,60 @@ class _ListScheduler:
         return net
 
     def _slack(self, word: list[int], t: int) -> int:
-        return self.aim - t - max([self.height[n] for n in word])
+        height = self.height
+        tallest = height[word[0]]
+        for n in word:
+            if height[n] > tallest:
+                tallest = height[n]
+        return self.aim - t - tallest
 
     def _balanced(self, word: list[int]) -> bool:
         """Does `word` shrink the larger of the remaining add and multiply counts?"""
-        left = {kind: self.remaining[kind] - sum(self.kind[n] == kind for n in word)
-                for kind in UNITS}
-        return max(left.values()) < max(self.remaining[k] for k in UNITS)
+        adds, muls = self.remaining["add"], self.remaining["mul"]
+        most = max(adds, muls)
+        for n in word:
+            kind = self.kind[n]
+            adds -= kind == "add"
+            muls -= kind == "mul"
+        return max(adds, muls) < most
+
+    def _beyond(self, t: int, end: int, cap: int) -> bool:
+        """Is every end of this run, from the start of cycle t on, longer than `cap`?
+        The nodes still to issue whose height (`bounds.heights`)
+        exceeds b issue in [t, L - b) of a body of length L, one word a cycle: so L >= t +
+        b + their words (max(adds, multiplies) + IB reads; with b = 0 and the OB writes,
+        max(IB reads, OB writes)), the head-tail bound of docs/scheduling.md on what is
+        left; L >= r + height for a node in flight, ready at r; and L >= `end`, the length
+        so far.  The heights are tried tallest first,
+        from the tallest left (`first_level`), until no lower one can exceed `cap`: their
+        words are at most those of all that is left."""
+        remaining = self.remaining
+        adds_left, muls_left, reads_left = (remaining["add"], remaining["mul"],
+                                            remaining["input"])
+        if (end > cap or t + max(adds_left, muls_left) + max(reads_left, remaining["output"])
+                > cap):
+            return True
+        tail = self.tail
+        for ready, n in self.in_flight:  # n issues at `ready` at the soonest
+            if ready + tail[n] > cap:
+                return True
+        adds, muls, reads = self.left
+        tall, first = self.tall, self.first_level
+        while first < len(tall) and not (adds[first] or muls[first] or reads[first]):
+            first += 1
+        self.first_level = first
+        most = t - 1 + max(adds_left, muls_left) + reads_left  # less the height
+        a = m = i = 0
+        for level in range(first, len(tall)):
+            h = tall[level]
+            if h + most <= cap:
+                return False
+            a += adds[level]
+            m += muls[level]
+            i += reads[level]
+            if t + h - 1 + max(a, m) + i > cap:
+                return True
+        return False
 
     def _stuck(self, t: int) -> bool:
         """Nothing fits now and nothing in flight can change that."""
@@ -734,8 +912,17 @@ class _ListScheduler:
 
     def _advance_to(self, t: int) -> None:
         in_flight, landings, releases = self.in_flight, self.landings, self.releases
-        while in_flight and in_flight[0][0] <= t:
-            self._make_ready(heapq.heappop(in_flight)[1])
+        if in_flight and in_flight[0][0] <= t:
+            if self.order:
+                while in_flight and in_flight[0][0] <= t:
+                    self._make_ready(heapq.heappop(in_flight)[1])
+            else:  # `_make_ready`, written out
+                kind, ready, rank, ready_at = self.kind, self.ready, self.rank, self.ready_at
+                while in_flight and in_flight[0][0] <= t:
+                    n = heapq.heappop(in_flight)[1]
+                    k = kind[n]
+                    heapq.heappush(ready[k], (((ready_at[n], n) if k == "output" else rank[n]),
+                                              n))
         while landings and landings[0] <= t:
             heapq.heappop(landings)
             self.occupied += 1
@@ -748,26 +935,34 @@ class _ListScheduler:
         key = (self.ready_at[n], n) if kind == "output" else self.rank[n]
         if self.order:
             bisect.insort(self.ready[kind], (key, n))
+            bisect.insort(self.spots[kind], self.position[n])
         else:
             heapq.heappush(self.ready[kind], (key, n))
 
     def _issue(self, n: int, t: int) -> None:
-        kind = self.kind[n]
+        kind, place, operands, writes, offset, readers, latency = self.facts[n]
         self.cycle[n] = t
         self.remaining[kind] -= 1
+        if place is not None:
+            self.left[place[0]][place[1]] -= 1
         if self.order:
             self.furthest = max(self.furthest, self.position[n])
             while self.head < len(self.order) and self.order[self.head] in self.cycle:
                 self.head += 1
             self.limit = None
+            waiting = self.unread if kind == "input" else self.ready[kind]  # sorted lists
+            key = (self.ready_at[n], n) if kind == "output" else self.rank[n]
+            del waiting[bisect.bisect_left(waiting, (key, n))]
+            spots = self.spots[kind]
+            del spots[bisect.bisect_left(spots, self.position[n])]
         left = self.readers_left
-        for a in self.operands[n]:
+        for a in operands:
             left[a] -= 1
             if not left[a]:
                 self.occupied -= 1
-        if not self.writes[n]:
+        if not writes:
             return
-        writes_at = t + self.offset[n]
+        writes_at = t + offset
         if self.count_from_write:
             heapq.heappush(self.landings, writes_at)
         else:
@@ -775,10 +970,9 @@ class _ListScheduler:
         self.landing[writes_at] = self.landing.get(writes_at, 0) + 1
         if writes_at > self.last_landing:
             self.last_landing = writes_at
-        readers = self.readers[n]
         if not readers:
             heapq.heappush(self.releases, writes_at + 1)
-        available = t + self.latency[n]
+        available = t + latency
         operands_left, ready_at = self.operands_left, self.ready_at
         for u in readers:
             operands_left[u] -= 1
