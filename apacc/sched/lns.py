@@ -56,7 +56,7 @@ second."""
 UNIT_KINDS = ("add", "mul", "input", "output")
 
 
-class Model(Protocol):
+class ScheduleModel(Protocol):
     """What a neighbourhood needs of `apacc.sched.cpsat._Model`."""
 
     model: cp_model.CpModel
@@ -76,7 +76,7 @@ class Found:
     cut: bool
 
 
-def neighbourhood_search(build: Callable[[int, dict[int, int]], Model], length: int,
+def neighbourhood_search(build: Callable[[int, dict[int, int]], ScheduleModel], length: int,
                          cycle: dict[int, int], lower: int, seed: int, budget: float,
                          deadline: float, log: TextIO | None = None,
                          worker: int = 0) -> Found:
@@ -123,7 +123,7 @@ def neighbourhood_search(build: Callable[[int, dict[int, int]], Model], length: 
     return Found(length, cycle, False, cut)
 
 
-def _restrict(m: Model, cycle: dict[int, int], a: int, b: int) -> bool:
+def _restrict(m: ScheduleModel, cycle: dict[int, int], a: int, b: int) -> bool:
     """Adds the neighbourhood [a, b) of `cycle` to model `m`; whether it is the whole
     model (nothing fixed, nothing ordered)."""
     for n, t in cycle.items():
@@ -138,5 +138,5 @@ def _restrict(m: Model, cycle: dict[int, int], a: int, b: int) -> bool:
     return whole
 
 
-def _cycles(solver: cp_model.CpSolver, m: Model) -> dict[int, int]:
+def _cycles(solver: cp_model.CpSolver, m: ScheduleModel) -> dict[int, int]:
     return {n: int(solver.value(s)) for n, s in m.start.items()}

@@ -76,3 +76,22 @@ def test_a_passed_deadline_says_the_clock_cut_the_search():
     found = lns.neighbourhood_search(builder(g, s), s.length, dict(s.cycle), s.bounds.value,
                                      0, 1.0, time.monotonic() - 1)
     assert (found.length, found.cut) == (s.length, True)
+
+
+@pytest.mark.slow
+def test_cpsat_takes_the_ne_example_to_its_bound():
+    # Issue 13: the list schedule of examples/ne_dynamics.apl is 296 cycles against a
+    # bound of 295; the neighbourhood search reaches the bound (a few seconds unloaded),
+    # and the program still verifies bit-exactly.
+    from pathlib import Path
+
+    from apacc.compiler import Options, compile_text
+    from apacc.verify import verify_program
+
+    path = Path(__file__).resolve().parents[2] / "examples" / "ne_dynamics.apl"
+    compiled = compile_text(path.read_text(), str(path),
+                            Options(scheduler="cpsat", time_limit=60))
+    stats = compiled.stats
+    assert (stats["schedule_cycles"], stats["lower_bound"]) == (295, 295)
+    assert stats["solver_status"].startswith("optimal")
+    assert verify_program(compiled, samples=20).ok
