@@ -103,6 +103,7 @@ def neighbourhood_search(build: Callable[[int, dict[int, int]], ScheduleModel], 
         status = solver.solve(m.model)
         solves += 1
         spent += solver.deterministic_time + SOLVE_CHARGE
+        cut = status != cp_model.OPTIMAL and time.monotonic() >= deadline  # by the clock
         if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
             found = int(solver.value(m.length))
             if found < length and log is not None:
@@ -119,8 +120,9 @@ def neighbourhood_search(build: Callable[[int, dict[int, int]], ScheduleModel], 
             width = max(WINDOW_MIN, width - WINDOW_STEP)
         elif status != cp_model.OPTIMAL:  # not even the hint within the limit: far too wide
             width = max(WINDOW_MIN, width // 2)
-    cut = spent < budget and length > lower
-    return Found(length, cycle, False, cut)
+        if cut:
+            return Found(length, cycle, False, True)
+    return Found(length, cycle, False, False)
 
 
 def _restrict(m: ScheduleModel, cycle: dict[int, int], a: int, b: int) -> bool:
