@@ -223,27 +223,9 @@ def check(g: nx.DiGraph) -> None:
             if d["name"] in names:
                 raise ValueError("two outputs share a name")
             names.add(d["name"])
-    if not _ascending(g):
-        _acyclic(pred, succ)
+    topological(g)  # ValueError on a cycle (nothing to do for an ascending graph)
 
 
 def _ascending(g: nx.DiGraph) -> bool:
     """True when every node's operands have smaller ids (then g has no cycle)."""
     return all(a < n for n, d in g.__dict__["_node"].items() for a in d["args"])
-
-
-def _acyclic(pred: dict, succ: dict) -> None:
-    """ValueError unless the graph is a DAG: Kahn's algorithm without `topological`'s
-    heap, as only whether every node comes out matters."""
-    waiting = {n: len(p) for n, p in pred.items() if p}
-    ready = [n for n, p in pred.items() if not p]
-    while ready:
-        for u in succ[ready.pop()]:
-            left = waiting[u] - 1
-            if left:
-                waiting[u] = left
-            else:
-                del waiting[u]
-                ready.append(u)
-    if waiting:
-        raise ValueError("the graph has a cycle")

@@ -55,9 +55,10 @@ def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None
     """The shortest loop-body schedule CP-SAT finds within `time_limit`, never longer than
     the list schedule (or `hint`, when given: a valid schedule for the same budget).
 
-    `workers` independent single-threaded searches run side by side with seeds `seed`,
-    `seed + 1`, ...; the shortest result wins (the lowest seed among equals), and the
-    best bound any of them proves is kept (reproducibility: see the module docstring)."""
+    `workers` independent single-threaded neighbourhood searches run side by side with
+    seeds `seed`, `seed + 1`, ...; the shortest result wins (the lowest seed among
+    equals); it is optimal when it meets the lower bound or a search solved the whole
+    model (reproducibility: see the module docstring)."""
     if workers < 1:
         raise ValueError(f"workers must be at least 1, got {workers}")
     deadline = time.monotonic() + time_limit - max(WALL_CLOCK_MARGIN * time_limit,
@@ -121,7 +122,8 @@ class _Model:
         self._add_unit_capacity()
         self._add_word_types()
         self._add_input_bus()
-        self.live: list[tuple[int, cp_model.IntVar, cp_model.IntVar]] = []  # (n, end, size)
+        self.live: list[tuple[int, list[int], cp_model.IntVar, cp_model.IntVar]] = []
+        # (value, readers, end, size) of (R)
         self._add_register_pressure(budget - len(upper.constants))
         self.model.minimize(self.length)
         self._hint(upper.cycle)
@@ -133,9 +135,9 @@ class _Model:
         for n, s in self.start.items():
             self.model.add_hint(s, cycle[n])
         self.model.add_hint(self.length, max(cycle[n] + self.height[n] for n in cycle))
-        for n, end, size in self.live:
+        for n, readers, end, size in self.live:
             at = cycle[n] + self.m.write_offset(self.kind[n])
-            last = max((cycle[u] for u in ir.users(self.g, n)), default=at + 1)
+            last = max((cycle[u] for u in readers), default=at + 1)
             self.model.add_hint(end, last)
             self.model.add_hint(size, last - at)
 
@@ -147,7 +149,8 @@ class _Model:
         by_index = other.model.get_int_var_from_proto_index
         other.start = {n: by_index(v.index) for n, v in self.start.items()}
         other.length = by_index(self.length.index)
-        other.live = [(n, by_index(e.index), by_index(z.index)) for n, e, z in self.live]
+        other.live = [(n, readers, by_index(e.index), by_index(z.index))
+                      for n, readers, e, z in self.live]
         other.intervals = {}
         other._hint(cycle)
         return other
@@ -219,6 +222,6 @@ class _Model:
             else:
                 self.model.add(end == written + 1)
             size = self.model.new_int_var(1, self.horizon + 1, f"l{n}")
-            self.live.append((n, end, size))
+            self.live.append((n, readers, end, size))
             live.append(self.model.new_interval_var(written, size, end, f"live{n}"))
         self.model.add_cumulative(live, [1] * len(live), capacity)

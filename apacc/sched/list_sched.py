@@ -53,6 +53,7 @@ from apacc.sched.bounds import (
     heights,
     lower_bounds,
 )
+from apacc.sched.regalloc import most_live
 from apacc.sched.schedule import Schedule
 
 SNAPSHOT_EVERY = 32
@@ -249,23 +250,15 @@ class _Shape:
         return max([0] + [len(a) for a in self.operands.values()])
 
     def registers(self, cycle: dict[int, int]) -> int:
-        """`most_live(cycle_intervals(g, cycle, machine))` for a run's cycles, from the
-        tables above: the peak is reached once a cycle's starts are in, so it is the
-        largest count of starts less ends up to some cycle."""
-        change: dict[int, int] = {}  # values live from the end of a cycle on, less those
+        """`most_live(cycle_intervals(g, cycle, machine))` for a run's cycles, the
+        intervals built from the tables above rather than from the graph."""
         writes, offset, readers, when = self.writes, self.offset, self.readers, cycle.__getitem__
-        for n, t in cycle.items():  # that end there: ends free before starts claim
+        intervals = {}
+        for n, t in cycle.items():
             if writes[n]:
-                start = t + offset[n]
-                reads = readers[n]
-                stop = max(map(when, reads)) if reads else start + 1
-                change[start] = change.get(start, 0) + 1
-                change[stop] = change.get(stop, 0) - 1
-        live = peak = 0
-        for c in sorted(change):
-            live += change[c]
-            peak = max(peak, live)
-        return peak
+                start, reads = t + offset[n], readers[n]
+                intervals[n] = (start, max(map(when, reads)) if reads else start + 1)
+        return most_live(intervals)
 
 
 def ladder(top_least: int, floor: int, reference: int) -> list[int]:

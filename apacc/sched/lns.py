@@ -1,5 +1,5 @@
-"""Large neighbourhood search around a schedule with CP-SAT (docs/scheduling.md, "Large
-neighbourhood search").
+"""Large neighbourhood search around a schedule with CP-SAT (docs/scheduling.md, "CP-SAT
+model", "Search: large neighbourhoods").
 
 On graphs of some hundreds of operations the whole CP-SAT model (`apacc.sched.cpsat`)
 rarely finds a schedule shorter than the list schedule: its search space is every op's
@@ -18,8 +18,10 @@ Each neighbourhood is solved for the shortest body, hinted with the current sche
 the result is never longer; a result as long as the current one is kept too, so that
 the search moves on.  The window starts at `WINDOW` cycles; a neighbourhood solved to
 optimality without a gain widens the next one by `WINDOW_STEP`, one cut by its limit
-narrows it.  A neighbourhood with a = 0 and W at least the body is the whole model: when
-it is solved to optimality the search has proven the optimum.
+narrows it by as much, and one whose limit came before even the hinted schedule loaded
+(too large a model for the limit) halves it.  A neighbourhood with a = 0 and W at least
+the body is the whole model: when it is solved to optimality the search has proven the
+optimum.
 
 Reproducibility: window starts come from `random.Random(seed)`, each solve is a
 single-threaded CP-SAT search with a deterministic time limit, and the search stops when

@@ -25,6 +25,7 @@ from apacc.sched.list_sched import (
     shortest_run,
     tie_breaks,
 )
+from apacc.sched.regalloc import cycle_intervals, most_live
 
 
 @settings(max_examples=60, deadline=None)
@@ -207,6 +208,15 @@ def test_the_kept_schedule_is_never_longer_than_the_run_by_id(g):
     by_id = shortest_run(_Shape.of(g, APAC, aim), values, values, bounds.value,
                          tie_breaks(g)[0])
     assert list_schedule(g).length <= by_id[1]
+
+
+@settings(max_examples=30, deadline=None)
+@given(graphs(max_ops=150), st.sampled_from([APAC, Machine(au_stages=6, mu_stages=3)]))
+def test_the_registers_a_run_uses_are_those_of_its_live_intervals(g, machine):
+    # `_Shape.registers` builds the intervals from its own tables (it ranks every run).
+    s = list_schedule(g, machine)
+    shape = _Shape.of(g, machine, 0)
+    assert shape.registers(s.cycle) == most_live(cycle_intervals(g, s.cycle, machine))
 
 
 def assert_resumed_runs_are_fresh_runs(g, machine, which, budgets) -> int:
