@@ -36,7 +36,8 @@ EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 EXAMPLE = EXAMPLES / "ne_dynamics.apl"
 PROGRAMS = {"ne_dynamics.apl (whole body)": "ne_dynamics.apl",
             "ne_torques.apl (torques only)": "ne_torques.apl"}
-NEW_PASSES = {"gauss": ("gauss", "negation"), "undouble": ("undouble",)}
+NEW_PASSES = {"gauss": ("gauss", "negation"), "difference": ("difference",),
+              "undouble": ("undouble",)}
 """The passes of issue 13, each with the passes that only serve it (removed together)."""
 
 

@@ -25,6 +25,7 @@ from apacc.ir import graph as ir
 from apacc.ir.passes.balance import TreeHeightReduction
 from apacc.ir.passes.cse import CommonSubexpressions
 from apacc.ir.passes.dce import DeadCodeElimination
+from apacc.ir.passes.difference import DifferenceFromSum
 from apacc.ir.passes.distribute import Distribute
 from apacc.ir.passes.double import DoubleToAdd
 from apacc.ir.passes.factor import FactorCommonTerms
@@ -75,11 +76,12 @@ PASSES: dict[str, type] = {
     for cls in (ConstantFold, AlgebraicIdentities, CommonSubexpressions,
                 ReassociateConstants, FactorCommonTerms, Distribute, NegationElimination,
                 DeadCodeElimination, Simplify, ExactSigns, DoubleToAdd, TreeHeightReduction,
-                LowerNeg, GaussRotations, AddToMul)
+                LowerNeg, GaussRotations, AddToMul, DifferenceFromSum)
 }
 
 DEFAULT_PIPELINE: tuple[str, ...] = ("simplify", "signs", "gauss", "negation", "double",
-                                     "undouble", "balance", "dce", "lower-neg")
+                                     "difference", "undouble", "balance", "dce",
+                                     "lower-neg")
 
 
 _SPEC = re.compile(r"\s*([a-z][a-z0-9-]*)\s*(?:\{([^{}]*)\})?\s*")
