@@ -9,7 +9,10 @@ modelled as a cumulative over live intervals; concrete registers are assigned af
 
 The search is a large neighbourhood search around the list schedule (`apacc.sched.lns`):
 on graphs of hundreds of operations the whole model, searched as one, found no shorter
-schedule in a minute, while solving one window of the schedule at a time does.
+schedule in a minute, while solving one window of the schedule at a time does.  Before
+it, `apacc.sched.refute` proves bodies shorter than the list schedule impossible where it
+can (counting releases on tail relaxations): the least length it cannot refute is where
+the search stops and the best bound the result reports.
 
 Reproducibility: CP-SAT's own multi-threaded search depends on thread timing, so each of
 the `workers` searches is a single-threaded search of its own seed (`seed`, `seed + 1`,
@@ -41,8 +44,13 @@ from apacc.progress import timed
 from apacc.sched.bounds import earliest_cycles, heights
 from apacc.sched.list_sched import list_schedule
 from apacc.sched.lns import BUDGET_PER_SECOND, Found, neighbourhood_search
+from apacc.sched.refute import refuted_length
 from apacc.sched.schedule import Schedule
 
+REFUTE_BUDGET_PER_SECOND = 0.01
+"""Deterministic time per second of the limit for proving short bodies impossible
+(`apacc.sched.refute`), before the neighbourhood search: a length the tail relaxations
+refute takes about 0.01 of it, one they do not about 0.3."""
 WALL_CLOCK_MARGIN = 0.05
 """Fraction of the time limit kept back for CP-SAT to notice its deadline and return..."""
 REACTION_SECONDS = 0.3
@@ -69,6 +77,17 @@ def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None
     if start.length <= start.bounds.value:
         return replace(start, scheduler="cpsat", status="optimal",
                        best_bound=start.bounds.value)
+    lower = refuted_length(
+        lambda keep, earliest, length: _Model(
+            g.subgraph(n for n in g if n in keep or n not in start.cycle).copy(), machine,
+            budget, replace(start, length=length,
+                            cycle={n: t for n, t in start.cycle.items() if n in keep}),
+            earliest),
+        {n: ir.op(g, n) for n in start.cycle}, earliest_cycles(g, machine),
+        heights(g, machine, in_body=False), heights(g, machine), start.bounds.value,
+        start.length, deadline, REFUTE_BUDGET_PER_SECOND * time_limit)
+    if lower >= start.length:
+        return replace(start, scheduler="cpsat", status="optimal", best_bound=lower)
 
     def search(worker: int) -> Found:
         models: dict[int, _Model] = {}  # the whole model of the current horizon
@@ -81,7 +100,7 @@ def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None
             return models[horizon].hinted(cycle)
 
         found = neighbourhood_search(build, start.length, dict(start.cycle),
-                                     start.bounds.value, seed + worker,
+                                     lower, seed + worker,
                                      BUDGET_PER_SECOND * time_limit, deadline, log, worker)
         if found.cut and log is not None:
             print(f"cpsat: worker {worker} stopped by the wall clock at the {time_limit:g} s "
@@ -92,7 +111,7 @@ def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None
             ThreadPoolExecutor(max_workers=workers) as pool:
         searches = list(pool.map(search, range(workers)))
     best = min(searches, key=lambda f: f.length)  # the lowest seed among equals
-    proven = best.length if any(f.proven for f in searches) else start.bounds.value
+    proven = best.length if any(f.proven for f in searches) else lower
     cut = any(f.cut for f in searches)
     if best.length >= start.length:
         status = "optimal" if proven >= start.length else "list"
@@ -106,12 +125,13 @@ def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None
 class _Model:
     """The CP-SAT model of one graph: issue cycle `start[n]` per node, `length`."""
 
-    def __init__(self, g: nx.DiGraph, machine: Machine, budget: int, upper: Schedule):
+    def __init__(self, g: nx.DiGraph, machine: Machine, budget: int, upper: Schedule,
+                 earliest: Mapping[int, int] | None = None):
         self.g, self.m = g, machine
         self.model = cp_model.CpModel()
         self.kind = {n: ir.op(g, n) for n in upper.cycle}
         self.height = heights(g, machine)
-        est = earliest_cycles(g, machine)
+        est = earliest_cycles(g, machine) if earliest is None else earliest
         self.horizon = horizon = upper.length
         self.intervals: dict[tuple[int, int], cp_model.IntervalVar] = {}
         self.length = self.model.new_int_var(upper.bounds.value, horizon, "length")
