@@ -80,8 +80,8 @@ def test_a_passed_deadline_says_the_clock_cut_the_search():
 
 @pytest.mark.slow
 def test_cpsat_takes_the_ne_example_to_its_bound():
-    # Issue 13: the list schedule of examples/ne_dynamics.apl is 296 cycles against a
-    # bound of 295; the neighbourhood search reaches the bound (a few seconds unloaded),
+    # Issue 13: the list schedule of examples/ne_dynamics.apl is 294 cycles against a
+    # bound of 292; the neighbourhood search reaches the bound (a few seconds unloaded),
     # and the program still verifies bit-exactly.
     from pathlib import Path
 
@@ -92,6 +92,6 @@ def test_cpsat_takes_the_ne_example_to_its_bound():
     compiled = compile_text(path.read_text(), str(path),
                             Options(scheduler="cpsat", time_limit=60))
     stats = compiled.stats
-    assert (stats["schedule_cycles"], stats["lower_bound"]) == (295, 295)
+    assert (stats["schedule_cycles"], stats["lower_bound"]) == (292, 292)
     assert stats["solver_status"].startswith("optimal")
     assert verify_program(compiled, samples=20).ok
