@@ -77,15 +77,8 @@ def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None
     if start.length <= start.bounds.value:
         return replace(start, scheduler="cpsat", status="optimal",
                        best_bound=start.bounds.value)
-    lower = refuted_length(
-        lambda keep, earliest, length: _Model(
-            g.subgraph(n for n in g if n in keep or n not in start.cycle).copy(), machine,
-            budget, replace(start, length=length,
-                            cycle={n: t for n, t in start.cycle.items() if n in keep}),
-            earliest),
-        {n: ir.op(g, n) for n in start.cycle}, earliest_cycles(g, machine),
-        heights(g, machine, in_body=False), heights(g, machine), start.bounds.value,
-        start.length, deadline, REFUTE_BUDGET_PER_SECOND * time_limit)
+    lower = refuted_bound(g, machine, budget, start, deadline,
+                          REFUTE_BUDGET_PER_SECOND * time_limit)
     if lower >= start.length:
         return replace(start, scheduler="cpsat", status="optimal", best_bound=lower)
 
@@ -120,6 +113,24 @@ def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None
     return replace(start, length=best.length, cycle=best.cycle, scheduler="cpsat",
                    status="optimal" if proven >= best.length else "feasible",
                    best_bound=min(proven, best.length), cut_by_clock=cut)
+
+
+def refuted_bound(g: nx.DiGraph, machine: Machine, budget: int, start: Schedule,
+                  deadline: float, total: float) -> int:
+    """`apacc.sched.refute.refuted_length` on this module's model: the least body length
+    from the lower bound up to `start`'s (a valid schedule of g for register `budget`)
+    that no tail relaxation refutes, within `total` deterministic time and `deadline`."""
+
+    def build(keep: set[int], earliest: dict[int, int], length: int) -> _Model:
+        sub = g.subgraph(n for n in g if n in keep or n not in start.cycle).copy()
+        cycle = {n: t for n, t in start.cycle.items() if n in keep}
+        return _Model(sub, machine, budget, replace(start, length=length, cycle=cycle),
+                      earliest)
+
+    return refuted_length(build, {n: ir.op(g, n) for n in start.cycle},
+                          earliest_cycles(g, machine), heights(g, machine, in_body=False),
+                          heights(g, machine), start.bounds.value, start.length, deadline,
+                          total)
 
 
 class _Model:

@@ -72,16 +72,16 @@ def refuted_length(build: Callable[[set[int], dict[int, int], int], ScheduleMode
     cycles over `nodes` with those earliest cycles; `low_height` and `body_height` are
     `bounds.heights` without and with `in_body`.  Each solve gets `SOLVE_LIMIT` of
     deterministic time and all of them `total`, within `deadline` (`time.monotonic()`)."""
+    relaxations: list[set[int]] = []  # the ops of each tail, closed under readers
+    for tail in TAILS:
+        keep = {n for n in kind if body_height[n] <= tail}
+        if len(keep) > (len(relaxations[-1]) if relaxations else 0):
+            relaxations.append(keep)
     length, spent = lower, 0.0
     while length < upper:
         release = counting_releases(kind, low_height, length)
         earliest = {n: max(est[n], release.get(n, 0)) for n in kind}
-        tried = 0
-        for tail in TAILS:
-            keep = {n for n in kind if body_height[n] <= tail}  # closed under readers
-            if len(keep) == tried:
-                continue
-            tried = len(keep)
+        for keep in relaxations:
             if spent >= total or time.monotonic() >= deadline:
                 return length
             m = build(keep, earliest, length)

@@ -3,7 +3,6 @@ out by hand, soundness against the whole CP-SAT model on random graphs, and the 
 program whose 1-cycle gap only the refutation closes."""
 
 import time
-from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -15,7 +14,7 @@ from apacc.ir import graph as ir
 from apacc.machine import APAC
 from apacc.sched import refute
 from apacc.sched.bounds import earliest_cycles, heights
-from apacc.sched.cpsat import _Model
+from apacc.sched.cpsat import _Model, refuted_bound
 from apacc.sched.list_sched import list_schedule
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -48,16 +47,7 @@ def whole_model_optimum(g, s):
 
 
 def refuted(g, s, total=1.0):
-    def build(keep, earliest, length):
-        sub = g.subgraph(n for n in g if n in keep or n not in s.cycle).copy()
-        return _Model(sub, APAC, APAC.registers,
-                      replace(s, length=length,
-                              cycle={n: t for n, t in s.cycle.items() if n in keep}),
-                      earliest)
-    return refute.refuted_length(
-        build, {n: ir.op(g, n) for n in s.cycle}, earliest_cycles(g, APAC),
-        heights(g, APAC, in_body=False), heights(g, APAC), s.bounds.value, s.length,
-        time.monotonic() + 60, total)
+    return refuted_bound(g, APAC, APAC.registers, s, time.monotonic() + 60, total)
 
 
 def test_no_refuted_length_has_a_schedule():

@@ -29,7 +29,6 @@ class DifferenceFromSum:
         mu, au = unit_counts(g)
         for n in ir.nodes_of(g, "add"):
             for x, y, negated_sum in _candidates(g, rw, n):
-                next_id = g.graph["next_id"]
                 tx = Transaction(g, rw)
                 span = ir.data(g, n)["span"]
                 if ir.op(g, negated_sum) == "add":  # neg(x) + neg(y): one negation
@@ -43,7 +42,6 @@ class DifferenceFromSum:
                     mu, au = mu + int(delta[0]), au + int(delta[1])
                     break
                 tx.undo()
-                g.graph["next_id"] = next_id  # a rewrite not kept leaves no trace
         return g
 
 
