@@ -15,7 +15,9 @@ replaced by `coupled_gains`, symmetric and diagonally dominant), each with host 
 on-chip sin/cos (`--sincos host|chip`).
 
 For each program the table gives the multiplies and adds, the lower bound, the list and
-the CP-SAT schedule lengths (and the bound CP-SAT proved), registers used, the constants
+the CP-SAT schedule lengths (and the bound CP-SAT proved, and how many constants CP-SAT's
+program streams where that differs: its streaming steps are chosen by the wider start,
+docs/scheduling.md), registers used, the constants
 pinned in registers and streamed through IB (docs/scheduling.md, "Streamed constants"), PM words,
 the compile time of the list schedule, and whether `apacc verify` (bit-exact against the
 IR in APAC arithmetic, and against `apacc.dynamics` for the description) passes.  A
@@ -118,6 +120,7 @@ def measure(name: str, time_limit: float, cpsat: bool, samples: int) -> dict:
             row["cpsat_status"] = solved.stats["solver_status"]
             cycles, gap = solved.stats["schedule_cycles"], solved.stats["gap"]
             row["cpsat_bound"] = round(cycles - gap * cycles)
+            row["cpsat_streamed"] = solved.stats.get("constants_streamed", 0)
             row["cpsat_verify"] = ("PASS" if verify_program(solved, samples=samples).ok
                                    else "FAIL")
     return row
@@ -134,11 +137,13 @@ def table_row(r: dict) -> str:
     ratio = r["schedule_cycles"] / r["lower_bound"]
     cpsat, closed = "-", "-"
     if "cpsat_cycles" in r:
-        cpsat = f"{r['cpsat_cycles']} ({r['cpsat_bound']}, {r['cpsat_status']})"
+        same = r["cpsat_streamed"] == r["constants_streamed"]
+        streamed = "" if same else f"; streams {r['cpsat_streamed']}"
+        cpsat = f"{r['cpsat_cycles']} ({r['cpsat_bound']}, {r['cpsat_status']}{streamed})"
         gap = r["schedule_cycles"] - r["lower_bound"]
-        if gap:
-            won = (r["schedule_cycles"] - r["cpsat_cycles"]) + (r["cpsat_bound"]
-                                                                - r["lower_bound"])
+        if gap:  # another streaming's bound bounds only that graph: the cycles alone count
+            tighter = max(r["cpsat_bound"] - r["lower_bound"], 0) if same else 0
+            won = min(r["schedule_cycles"] - r["cpsat_cycles"] + tighter, gap)
             closed = f"{100 * won / gap:.0f} %"
     elif "cpsat_error" in r:
         cpsat = r["cpsat_error"]

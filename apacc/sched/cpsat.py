@@ -1,16 +1,17 @@
 """Scheduling the loop body with OR-Tools CP-SAT (docs/scheduling.md, "CP-SAT model").
 
-The list schedule is the upper bound, the solver's hint and the fallback; the lower bound
-of `bounds.lower_bounds` bounds the makespan from below, and when the list schedule
-already meets it the solver does not run.  Each `_add_*` method adds one constraint
+The list schedule, widened by more list runs than `list_schedule` makes
+(`apacc.sched.list_sched.wider_schedule`), is the upper bound, the solver's hint and the
+fallback; the lower bound of `bounds.lower_bounds` bounds the makespan from below, and
+when that start already meets it the solver does not run.  Each `_add_*` method adds one constraint
 family, written as an equation in docs/scheduling.md under the same name.  Registers are
 modelled as a cumulative over live intervals; concrete registers are assigned afterwards
 (`apacc.sched.regalloc`).
 
-The search is a large neighbourhood search around the list schedule (`apacc.sched.lns`):
+The search is a large neighbourhood search around that start (`apacc.sched.lns`):
 on graphs of hundreds of operations the whole model, searched as one, found no shorter
 schedule in a minute, while solving one window of the schedule at a time does.  Before
-it, `apacc.sched.refute` proves bodies shorter than the list schedule impossible where it
+it, `apacc.sched.refute` proves bodies shorter than the start impossible where it
 can (counting releases on tail relaxations): the least length it cannot refute is where
 the search stops and the best bound the result reports.
 
@@ -20,7 +21,7 @@ the `workers` searches is a single-threaded search of its own seed (`seed`, `see
 every run.  Where it stops is decided by deterministic counts, not by the clock
 (`apacc.sched.lns`), so the same input gives the same schedule, and the same `.bin`,
 wherever the searches reach that point within the time limit.  The limit itself is
-wall-clock time and holds: the whole call, list schedule and model building included,
+wall-clock time and holds: the whole call, list runs and model building included,
 ends within `time_limit`, less a margin for the solver to react (`WALL_CLOCK_MARGIN`,
 `REACTION_SECONDS`); a search the clock cuts short (a loaded or slow machine) may not
 reproduce, and the result says so (`Schedule.cut_by_clock`).
@@ -42,7 +43,7 @@ from apacc.ir import graph as ir
 from apacc.machine import APAC, TYPE1_UNITS, TYPE2_UNITS, Machine
 from apacc.progress import timed
 from apacc.sched.bounds import earliest_cycles, heights
-from apacc.sched.list_sched import list_schedule
+from apacc.sched.list_sched import list_schedule, wider_schedule
 from apacc.sched.lns import BUDGET_PER_SECOND, Found, neighbourhood_search
 from apacc.sched.refute import refuted_length
 from apacc.sched.schedule import Schedule
@@ -59,9 +60,12 @@ REACTION_SECONDS = 0.3
 
 def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None = None,
                    time_limit: float = 60.0, workers: int = 2, seed: int = 0,
-                   hint: Schedule | None = None, log: TextIO | None = None) -> Schedule:
+                   hint: Schedule | None = None, log: TextIO | None = None,
+                   widen: bool = True) -> Schedule:
     """The shortest loop-body schedule CP-SAT finds within `time_limit`, never longer than
-    the list schedule (or `hint`, when given: a valid schedule for the same budget).
+    the list schedule (or `hint`, when given: a valid schedule for the same budget) or
+    its wider start (`wider_schedule`; `widen=False`: `hint` is one already, status
+    "feasible" when it is shorter than the list schedule).
 
     `workers` independent single-threaded neighbourhood searches run side by side with
     seeds `seed`, `seed + 1`, ...; the shortest result wins (the lowest seed among
@@ -72,15 +76,19 @@ def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None
     deadline = time.monotonic() + time_limit - max(WALL_CLOCK_MARGIN * time_limit,
                                                    min(REACTION_SECONDS, time_limit / 2))
     budget = machine.registers if registers is None else registers
-    start = hint if hint is not None else list_schedule(g, machine, budget)
-    start = replace(start, register={})
+    first = replace(hint if hint is not None else list_schedule(g, machine, budget),
+                    register={})
+    start, widening_cut = (wider_schedule(g, machine, budget, first, deadline) if widen
+                           else (first, first.cut_by_clock))
+    improved = start.length < first.length or first.status == "feasible"
     if start.length <= start.bounds.value:
         return replace(start, scheduler="cpsat", status="optimal",
                        best_bound=start.bounds.value)
     lower = refuted_bound(g, machine, budget, start, deadline,
                           REFUTE_BUDGET_PER_SECOND * time_limit)
     if lower >= start.length:
-        return replace(start, scheduler="cpsat", status="optimal", best_bound=lower)
+        return replace(start, scheduler="cpsat", status="optimal", best_bound=lower,
+                       cut_by_clock=widening_cut)
 
     def search(worker: int) -> Found:
         models: dict[int, _Model] = {}  # the whole model of the current horizon
@@ -105,9 +113,10 @@ def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None
         searches = list(pool.map(search, range(workers)))
     best = min(searches, key=lambda f: f.length)  # the lowest seed among equals
     proven = best.length if any(f.proven for f in searches) else lower
-    cut = any(f.cut for f in searches)
+    cut = widening_cut or any(f.cut for f in searches)
     if best.length >= start.length:
-        status = "optimal" if proven >= start.length else "list"
+        status = ("optimal" if proven >= start.length
+                  else "feasible" if improved else "list")
         return replace(start, scheduler="cpsat", status=status,
                        best_bound=min(proven, start.length), cut_by_clock=cut)
     return replace(start, length=best.length, cycle=best.cycle, scheduler="cpsat",

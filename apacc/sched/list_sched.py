@@ -40,6 +40,7 @@ from __future__ import annotations
 import bisect
 import heapq
 import sys
+import time
 from dataclasses import dataclass, replace
 from functools import cached_property
 
@@ -148,6 +149,51 @@ def eager_reads(shape: _Shape, extra: int) -> _Shape:
     """`shape` with every input's height raised by `extra` cycles (`EAGER_READS`)."""
     return replace(shape, height={n: h + extra if shape.kind[n] == "input" else h
                                   for n, h in shape.height.items()})
+
+
+WIDER_READS = (0, 40, 60, 100)
+"""The input height raises (`eager_reads`) of `wider_schedule`'s runs, each with every
+tie-break ranking and both aims."""
+
+
+def wider_schedule(g: nx.DiGraph, machine: Machine, registers: int, start: Schedule,
+                   deadline: float) -> tuple[Schedule, bool]:
+    """(the shortest of `start` and a wider family of list runs, cut): for the CP-SAT
+    scheduler's start (docs/scheduling.md, "CP-SAT model"), which has time to spend.
+
+    `start` is a valid schedule of `g` for register budget `registers`.  The family is
+    every tie-break ranking (`tie_breaks`) with every raise of `WIDER_READS`, each aimed
+    at the resource and critical-path bounds as `list_schedule` aims, and again at the
+    critical-path bound alone, below which no body ends: every op is then urgent from the
+    start, so the word with the tallest op always wins.  Each run is `_best_run` at the
+    budget itself (not a family over budgets: this result need not be monotonic in the
+    budget).  A run replaces the best so far only when it is shorter; the search stops
+    at the lower bound, and when `time.monotonic()` passes `deadline` (cut: True).
+    The machine's 1,100-1,400-op programs take 1-3 s of CPU for all 32 runs."""
+    bounds = start.bounds
+    if start.length <= bounds.value:
+        return start, False
+    value_budget = registers - len(start.constants)
+    base = _Shape.of(g, machine, max(bounds.resource, bounds.critical_path))
+    ties, best = tie_breaks(g), start
+    for aim in dict.fromkeys((base.aim, bounds.critical_path)):
+        aimed = replace(base, aim=aim)
+        for extra in WIDER_READS:
+            shape = eager_reads(aimed, extra) if extra else aimed
+            for tie in ties:
+                if time.monotonic() > deadline:
+                    return best, True
+                try:
+                    run, _ = _best_run(shape, value_budget, bounds.value, tie)
+                except _Failed:
+                    continue
+                assert run is not None  # without a cap every run ends
+                cycle, length = run
+                if length < best.length and shape.registers(cycle) <= value_budget:
+                    best = replace(start, length=length, cycle=cycle, register={})
+                    if length <= bounds.value:
+                        return best, False
+    return best, False
 
 
 @dataclass(frozen=True)

@@ -28,6 +28,7 @@ set-point block without state, so this is the only way from IR to a schedule.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import TextIO
@@ -40,7 +41,7 @@ from apacc.ir import graph as ir
 from apacc.ir import onchip
 from apacc.ir.blocks import Block, BlockProgram, StateVar, is_state, state_name, state_of
 from apacc.machine import APAC, Machine
-from apacc.sched.list_sched import list_schedule
+from apacc.sched.list_sched import list_schedule, wider_schedule
 from apacc.sched.regalloc import colour_intervals, live_intervals
 from apacc.sched.schedule import SCHEDULERS, Schedule
 from apacc.sched.updates import land_updates
@@ -156,36 +157,72 @@ def schedule(program: BlockProgram, machine: Machine = APAC, scheduler: str = "l
     scheduling graphs' sizes, so the whole program keeps to it."""
     if scheduler not in SCHEDULERS:
         raise ApaccError(f"unknown scheduler {scheduler!r} (known: {', '.join(SCHEDULERS)})")
+    deadline = time.monotonic() + time_limit
     budget = machine.registers if registers is None else registers
     graphs = [scheduling_graph(b, program.states) for b in program.blocks]
+    choosing = WIDER if scheduler == "cpsat" else scheduler
     try:
-        result = _schedule_graphs(program, graphs, machine, scheduler, budget, time_limit, log)
+        result = _schedule_graphs(program, graphs, machine, choosing, budget, time_limit, log)
     except ScheduleError as e:
         result, failure = None, e
     if _crowded(program, graphs, result, budget):
-        result = _streaming(program, graphs[0][0], result, machine, scheduler, budget,
-                            time_limit, log)
+        result = _streaming(program, graphs[0][0], result, machine, choosing, budget,
+                            deadline, log)
     if result is None:
         raise failure
+    if scheduler == "cpsat":
+        result = _searched(program, result, machine, budget, deadline, log)
     if result.words > machine.pm_words:
         raise ScheduleError(pm_overflow(result, machine))
     check_schedule(result, machine)
     return result
 
 
+WIDER = "wider"
+"""The scheduler `schedule` chooses with under "cpsat" (whether and which constants to
+stream, `_streaming`): the list schedule and its wider start
+(`list_sched.wider_schedule`), without CP-SAT's search, which then runs once, on the
+graphs chosen, with what is left of the time limit (`_searched`)."""
+
+
+def _searched(program: BlockProgram, chosen: ProgramSchedule, machine: Machine,
+              budget: int, deadline: float, log: TextIO | None) -> ProgramSchedule:
+    """CP-SAT's schedule of the graphs `chosen` was scheduled from (the streamed graph,
+    or every block's scheduling graph afresh) within `deadline`, or `chosen` itself when
+    every block is on its bound already or the search gives nothing better (the PM
+    words over the PM's size, then the length, then the registers)."""
+    if all(b.schedule.length <= b.schedule.bounds.value for b in chosen.blocks):
+        return chosen
+    plain = not program.states and len(program.blocks) == 1
+    graphs = ([(chosen.blocks[0].graph, {})] if plain
+              else [scheduling_graph(b, program.states) for b in program.blocks])
+    hints = [chosen.blocks[0].schedule] if plain else None  # nothing landed: the start
+    searched = _schedule_graphs(program, graphs, machine, "cpsat", budget,
+                                max(deadline - time.monotonic(), 0.0), log, chosen.streamed,
+                                hints)
+
+    def key(r: ProgramSchedule) -> tuple:
+        return (max(r.words - machine.pm_words, 0), r.words, r.registers_used)
+
+    return searched if key(searched) <= key(chosen) else chosen
+
+
 def _schedule_graphs(program: BlockProgram, graphs: list[tuple[nx.DiGraph, dict[str, int]]],
                      machine: Machine, scheduler: str, budget: int, time_limit: float,
-                     log: TextIO | None, streamed: tuple[tuple[str, int], ...] = ()
-                     ) -> ProgramSchedule:
-    """Every block scheduled with the pool of `graphs` (PM not checked yet)."""
+                     log: TextIO | None, streamed: tuple[tuple[str, int], ...] = (),
+                     hints: list[Schedule] | None = None) -> ProgramSchedule:
+    """Every block scheduled with the pool of `graphs` (PM not checked yet); `hints`, one
+    valid schedule per block for CP-SAT to start from (`cpsat_schedule`'s `hint`)."""
     pool = make_pool(graphs, program)
     if pool.size > budget:
         raise ScheduleError(f"register budget {budget} cannot be met: the program pins "
                             f"{pool.size} registers (constants and states)")
     sizes = [len(g) for g, _ in graphs]
+    starts = hints if hints is not None else [None] * len(graphs)
     blocks = tuple(_schedule_block(b, g, updates, pool, machine, scheduler, budget,
-                                   time_limit * size / sum(sizes), log)
-                   for b, (g, updates), size in zip(program.blocks, graphs, sizes, strict=True))
+                                   time_limit * size / sum(sizes), log, hint)
+                   for b, (g, updates), size, hint
+                   in zip(program.blocks, graphs, sizes, starts, strict=True))
     return ProgramSchedule(program.states, pool, blocks, budget, streamed)
 
 
@@ -210,7 +247,7 @@ def _crowded(program: BlockProgram, graphs: list[tuple[nx.DiGraph, dict[str, int
 
 
 def _streaming(program: BlockProgram, g: nx.DiGraph, pinned: ProgramSchedule | None,
-               machine: Machine, scheduler: str, budget: int, time_limit: float,
+               machine: Machine, scheduler: str, budget: int, deadline: float,
                log: TextIO | None) -> ProgramSchedule | None:
     """The best of `pinned` and the schedules that stream the first k constants of
     `stream_order` for each k of STREAM_STEPS in turn: the fewest PM words over the PM's
@@ -227,7 +264,7 @@ def _streaming(program: BlockProgram, g: nx.DiGraph, pinned: ProgramSchedule | N
         h, streamed = stream_constants(g, order[:k])
         try:
             run = _schedule_graphs(program, [(h, {})], machine, scheduler, budget,
-                                   time_limit, log, streamed)
+                                   max(deadline - time.monotonic(), 0.0), log, streamed)
         except ScheduleError:
             continue
         if best is not None and key(run) >= key(best) and best.streamed:
@@ -376,16 +413,19 @@ def make_pool(graphs: list[tuple[nx.DiGraph, dict[str, int]]], program: BlockPro
 
 def _schedule_block(block: Block, g: nx.DiGraph, updates: dict[str, int], pool: Pool,
                     machine: Machine, scheduler: str, budget: int, time_limit: float,
-                    log: TextIO | None) -> BlockSchedule:
+                    log: TextIO | None, hint: Schedule | None = None) -> BlockSchedule:
     consts = ir.constants(g)
     share = budget - pool.size + len(consts)  # the scheduler's budget: its consts + values
     try:
         if scheduler == "cpsat":
             from apacc.sched.cpsat import cpsat_schedule  # OR-Tools loads only when asked for
 
-            found = cpsat_schedule(g, machine, share, time_limit=time_limit, log=log)
+            found = cpsat_schedule(g, machine, share, time_limit=time_limit, hint=hint,
+                                   log=log, widen=hint is None)
         else:
             found = list_schedule(g, machine, share)
+        if scheduler == WIDER:
+            found = _wider(g, machine, share, found, time.monotonic() + time_limit)
     except ScheduleError as e:
         raise ScheduleError(f"{block.name} block: {e}") from None
     proxies = {state_of(g.nodes[c]["name"]): c for c in consts if is_state(g.nodes[c]["name"])}
@@ -396,6 +436,18 @@ def _schedule_block(block: Block, g: nx.DiGraph, updates: dict[str, int], pool: 
     register = allocate(g, sched, pool, placed.writer, machine, budget, block.name)
     return BlockSchedule(block.name, g, replace(sched, register=register), block.repeat,
                          dict(updates), placed.writer, placed.moved)
+
+
+def _wider(g: nx.DiGraph, machine: Machine, share: int, listed: Schedule,
+           deadline: float) -> Schedule:
+    """`list_sched.wider_schedule` of the list schedule `listed`, as CP-SAT reports a
+    start it does not search from: "optimal" on the bound, "feasible" when shorter than
+    `listed`, else "list"."""
+    found, cut = wider_schedule(g, machine, share, listed, deadline)
+    status = ("optimal" if found.length <= found.bounds.value
+              else "feasible" if found.length < listed.length else "list")
+    return replace(found, scheduler="cpsat", status=status,
+                   best_bound=found.bounds.value, cut_by_clock=cut)
 
 
 def _zero_node(g: nx.DiGraph) -> int:

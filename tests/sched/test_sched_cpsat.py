@@ -68,7 +68,9 @@ def test_never_longer_than_the_list_schedule_and_always_valid(g, budget):
             schedule(g, scheduler="cpsat", registers=budget, time_limit=0.5)
         return
     s = schedule(g, scheduler="cpsat", registers=budget, time_limit=0.5)
-    assert listed.bounds.value <= s.best_bound <= s.length <= listed.length
+    # its own bound: under a tight budget CP-SAT's wider start may choose to stream other
+    # constants than the list schedule does, a graph with other bounds
+    assert s.bounds.value <= s.best_bound <= s.length <= listed.length
     assert s.status in ("optimal", "feasible", "list")
     if s.status == "optimal":
         assert s.best_bound == s.length

@@ -145,3 +145,23 @@ def test_a_streamed_torque_program_drives_the_loop_like_the_pinned_one():
     q, qd = np.array([0.25]), np.array([-0.5])
     torques = [TorqueProgramController(c.image, 1)(0, q, qd, state) for c in (pinned, streamed)]
     assert torques[0].tolist() == torques[1].tolist() != [0.0]
+
+
+def test_cpsat_searches_once_on_the_streaming_the_wider_start_chose(monkeypatch):
+    # The time limit is the whole call's: CP-SAT searched every streaming step in turn, each
+    # with the whole limit (panda_full_host with --time-limit 10 took 45 s).  The steps are
+    # now chosen by the list schedule and its wider start; the search runs once.
+    from apacc.sched import cpsat
+
+    calls = []
+    search = cpsat.cpsat_schedule
+
+    def counted(*args, **kwargs):
+        calls.append(kwargs.get("hint"))
+        return search(*args, **kwargs)
+
+    monkeypatch.setattr(cpsat, "cpsat_schedule", counted)
+    compiled = compile_text(SOURCE, "c.apl", Options(registers=9, scheduler="cpsat",
+                                                     time_limit=4))
+    assert compiled.stats["constants_streamed"] > 0 and len(calls) == 1
+    assert calls[0] is not None  # it starts from the chosen schedule
