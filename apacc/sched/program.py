@@ -160,7 +160,7 @@ def schedule(program: BlockProgram, machine: Machine = APAC, scheduler: str = "l
     deadline = time.monotonic() + time_limit
     budget = machine.registers if registers is None else registers
     graphs = [scheduling_graph(b, program.states) for b in program.blocks]
-    choosing = WIDER if scheduler == "cpsat" else scheduler
+    choosing = WIDER if scheduler == "cpsat" and _streamable(program, graphs) else scheduler
     try:
         result = _schedule_graphs(program, graphs, machine, choosing, budget, time_limit, log)
     except ScheduleError as e:
@@ -170,7 +170,7 @@ def schedule(program: BlockProgram, machine: Machine = APAC, scheduler: str = "l
                             deadline, log)
     if result is None:
         raise failure
-    if scheduler == "cpsat":
+    if choosing == WIDER:
         result = _searched(program, result, machine, budget, deadline, log)
     if result.words > machine.pm_words:
         raise ScheduleError(pm_overflow(result, machine))
@@ -179,27 +179,25 @@ def schedule(program: BlockProgram, machine: Machine = APAC, scheduler: str = "l
 
 
 WIDER = "wider"
-"""The scheduler `schedule` chooses with under "cpsat" (whether and which constants to
-stream, `_streaming`): the list schedule and its wider start
-(`list_sched.wider_schedule`), without CP-SAT's search, which then runs once, on the
-graphs chosen, with what is left of the time limit (`_searched`)."""
+"""The scheduler `schedule` chooses with under "cpsat" whether and which constants a
+program that may stream them streams (`_streaming`): the list schedule and its wider
+start (`list_sched.wider_schedule`), without CP-SAT's search, which then runs once, on
+the graph chosen, with what is left of the time limit (`_searched`)."""
 
 
 def _searched(program: BlockProgram, chosen: ProgramSchedule, machine: Machine,
               budget: int, deadline: float, log: TextIO | None) -> ProgramSchedule:
-    """CP-SAT's schedule of the graphs `chosen` was scheduled from (the streamed graph,
-    or every block's scheduling graph afresh) within `deadline`, or `chosen` itself when
-    every block is on its bound already or the search gives nothing better (the PM
-    words over the PM's size, then the length, then the registers)."""
-    if all(b.schedule.length <= b.schedule.bounds.value for b in chosen.blocks):
+    """CP-SAT's schedule of the graph `chosen` (a plain program's) was scheduled from,
+    hinted with `chosen`'s schedule (nothing lands in a plain program, so it is the
+    start), within `deadline`; or `chosen` itself when it is on its bound already or the
+    search gives nothing better (the PM words over the PM's size, then the length, then
+    the registers)."""
+    (block,) = chosen.blocks
+    if block.schedule.length <= block.schedule.bounds.value:
         return chosen
-    plain = not program.states and len(program.blocks) == 1
-    graphs = ([(chosen.blocks[0].graph, {})] if plain
-              else [scheduling_graph(b, program.states) for b in program.blocks])
-    hints = [chosen.blocks[0].schedule] if plain else None  # nothing landed: the start
-    searched = _schedule_graphs(program, graphs, machine, "cpsat", budget,
+    searched = _schedule_graphs(program, [(block.graph, {})], machine, "cpsat", budget,
                                 max(deadline - time.monotonic(), 0.0), log, chosen.streamed,
-                                hints)
+                                [block.schedule])
 
     def key(r: ProgramSchedule) -> tuple:
         return (max(r.words - machine.pm_words, 0), r.words, r.registers_used)
@@ -234,11 +232,18 @@ CROWDED = 8
 """A schedule is crowded when it leaves fewer than budget / CROWDED registers unused."""
 
 
+def _streamable(program: BlockProgram,
+                graphs: list[tuple[nx.DiGraph, dict[str, int]]]) -> bool:
+    """May constants be streamed: a plain program (one block, no state) with constants?"""
+    return len(program.blocks) == 1 and not program.states and bool(
+        ir.constants(graphs[0][0]))
+
+
 def _crowded(program: BlockProgram, graphs: list[tuple[nx.DiGraph, dict[str, int]]],
              result: ProgramSchedule | None, budget: int) -> bool:
-    """Should constants be streamed: a plain program (one block, no state) with constants
-    whose schedule failed, or is above its lower bound with registers nearly all taken?"""
-    if len(program.blocks) > 1 or program.states or not ir.constants(graphs[0][0]):
+    """Should constants be streamed: a `_streamable` program whose schedule failed, or is
+    above its lower bound with registers nearly all taken?"""
+    if not _streamable(program, graphs):
         return False
     if result is None:
         return True
