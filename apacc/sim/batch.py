@@ -163,7 +163,7 @@ class _Dataflow:
         used_leaf[a[a < self.leaves]] = True
         used_leaf[b[b < self.leaves]] = True
         self.used_leaves = np.flatnonzero(used_leaf)
-        depth = int(level.max()) if len(level) else 0
+        depth = int(np.max(level)) if len(level) else 0
         slot = np.full(self.leaves + n_ops, -1, dtype=np.int64)
         order = np.argsort(level[self.leaves:], kind="stable") + self.leaves
         defs_at = np.searchsorted(level[order], np.arange(depth + 2))
@@ -203,15 +203,14 @@ class _Dataflow:
         n = len(words)
         dtype = np.uint32 if ieee else np.float64
         table = np.empty((self.slots, n), dtype=dtype)
-        leaves = self.used_leaves
-        for leaf in leaves:
+        for leaf in self.used_leaves.tolist():
             column = init[leaf] if leaf < self.n_init else words[:, leaf - self.n_init]
             table[self.slot[leaf]] = column if ieee else arith.values(column)
         out = np.empty((n, len(self.outputs)), dtype=np.uint32)
-        for k, v in enumerate(self.outputs):
+        for k, v in enumerate(self.outputs.tolist()):
             if v < self.leaves:
                 out[:, k] = init[v] if v < self.n_init else words[:, v - self.n_init]
-        computed = [(k, v) for k, v in enumerate(self.outputs) if v >= self.leaves]
+        computed = [(k, v) for k, v in enumerate(self.outputs.tolist()) if v >= self.leaves]
         by_level: dict[int, list] = {}
         for k, v in computed:
             by_level.setdefault(int(self.level[v]), []).append((k, v))
