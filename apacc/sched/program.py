@@ -198,11 +198,15 @@ def _searched(program: BlockProgram, chosen: ProgramSchedule, machine: Machine,
     searched = _schedule_graphs(program, [(block.graph, {})], machine, "cpsat", budget,
                                 max(deadline - time.monotonic(), 0.0), log, chosen.streamed,
                                 [block.schedule])
+    return searched if _preference(searched, machine) <= _preference(chosen, machine) else chosen
 
-    def key(r: ProgramSchedule) -> tuple:
-        return (max(r.words - machine.pm_words, 0), r.words, r.registers_used)
 
-    return searched if key(searched) <= key(chosen) else chosen
+def _preference(r: ProgramSchedule, machine: Machine) -> tuple:
+    """How a plain program's schedules are ranked, the least first: the fewest PM words
+    over the PM's size, then the shortest, then the fewest registers, then the fewest
+    constants streamed."""
+    return (max(r.words - machine.pm_words, 0), r.blocks[0].schedule.length,
+            r.registers_used, len(r.streamed))
 
 
 def _schedule_graphs(program: BlockProgram, graphs: list[tuple[nx.DiGraph, dict[str, int]]],
@@ -259,10 +263,6 @@ def _streaming(program: BlockProgram, g: nx.DiGraph, pinned: ProgramSchedule | N
     size, then the shortest, then the fewest registers (ties: the fewer constants
     streamed).  The steps stop at a schedule on its lower bound, and after a step that
     does no better than the streaming step before it."""
-    def key(r: ProgramSchedule) -> tuple:
-        return (max(r.words - machine.pm_words, 0), r.blocks[0].schedule.length,
-                r.registers_used, len(r.streamed))
-
     best = pinned
     order = stream_order(g, None if pinned is None else pinned.blocks[0].schedule.cycle)
     for k in sorted({min(k, len(order)) for k in STREAM_STEPS}):
@@ -272,10 +272,10 @@ def _streaming(program: BlockProgram, g: nx.DiGraph, pinned: ProgramSchedule | N
                                    max(deadline - time.monotonic(), 0.0), log, streamed)
         except ScheduleError:
             continue
-        if best is not None and key(run) >= key(best) and best.streamed:
-            break  # streaming more costs more IB words and gained nothing the last time
-        if best is None or key(run) < key(best):
+        if best is None or _preference(run, machine) < _preference(best, machine):
             best = run
+        elif best.streamed:
+            break  # streaming more costs more IB words and gained nothing the last time
         s = best.blocks[0].schedule
         if s.length <= s.bounds.value and best.words <= machine.pm_words:
             break
