@@ -61,11 +61,12 @@ REACTION_SECONDS = 0.3
 def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None = None,
                    time_limit: float = 60.0, workers: int = 2, seed: int = 0,
                    hint: Schedule | None = None, log: TextIO | None = None,
-                   widen: bool = True) -> Schedule:
+                   searched: bool = True) -> Schedule:
     """The shortest loop-body schedule CP-SAT finds within `time_limit`, never longer than
-    the list schedule (or `hint`, when given: a valid schedule for the same budget) or
-    its wider start (`wider_schedule`; `widen=False`: `hint` is one already, status
-    "feasible" when it is shorter than the list schedule).
+    its start: the list schedule's wider start (`wider_schedule`), or `hint` when given
+    (a valid schedule for the same budget, taken as it is; status "feasible" when it is
+    shorter than the list schedule).  `searched=False`: that start alone, with its status
+    ("optimal" on the bound, "feasible" when shorter than the list schedule, else "list").
 
     `workers` independent single-threaded neighbourhood searches run side by side with
     seeds `seed`, `seed + 1`, ...; the shortest result wins (the lowest seed among
@@ -76,14 +77,19 @@ def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None
     deadline = time.monotonic() + time_limit - max(WALL_CLOCK_MARGIN * time_limit,
                                                    min(REACTION_SECONDS, time_limit / 2))
     budget = machine.registers if registers is None else registers
-    first = replace(hint if hint is not None else list_schedule(g, machine, budget),
-                    register={})
-    start, widening_cut = (wider_schedule(g, machine, budget, first, deadline) if widen
-                           else (first, first.cut_by_clock))
-    improved = start.length < first.length or first.status == "feasible"
+    if hint is None:
+        listed = replace(list_schedule(g, machine, budget), register={})
+        start, widening_cut = wider_schedule(g, machine, budget, listed, deadline)
+        improved = start.length < listed.length
+    else:
+        start, widening_cut = replace(hint, register={}), hint.cut_by_clock
+        improved = hint.status == "feasible"
     if start.length <= start.bounds.value:
         return replace(start, scheduler="cpsat", status="optimal",
                        best_bound=start.bounds.value)
+    if not searched:
+        return replace(start, scheduler="cpsat", status="feasible" if improved else "list",
+                       best_bound=start.bounds.value, cut_by_clock=widening_cut)
     lower = refuted_bound(g, machine, budget, start, deadline,
                           REFUTE_BUDGET_PER_SECOND * time_limit)
     if lower >= start.length:

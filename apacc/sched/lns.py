@@ -96,15 +96,11 @@ def neighbourhood_search(build: Callable[[int, dict[int, int]], ScheduleModel], 
         a = rng.randrange(max(1, length - width // 2)) if width < length else 0
         m = build(length, cycle)
         whole = _restrict(m, cycle, a, a + width)
-        solver = cp_model.CpSolver()
-        solver.parameters.num_workers = 1
-        solver.parameters.random_seed = seed + solves
-        solver.parameters.linearization_level = 0  # measured: 6x faster on these models
-        solver.parameters.max_deterministic_time = min(SOLVE_LIMIT, budget - spent)
-        solver.parameters.max_time_in_seconds = left
-        status = solver.solve(m.model)
+        solver, status, cost = bounded_solve(  # linearization 0: measured 6x faster here
+            m.model, min(SOLVE_LIMIT, budget - spent), left, random_seed=seed + solves,
+            linearization_level=0)
         solves += 1
-        spent += solver.deterministic_time + SOLVE_CHARGE
+        spent += cost
         cut = status != cp_model.OPTIMAL and time.monotonic() >= deadline  # by the clock
         if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
             found = int(solver.value(m.length))
@@ -125,6 +121,21 @@ def neighbourhood_search(build: Callable[[int, dict[int, int]], ScheduleModel], 
         if cut:
             return Found(length, cycle, False, True)
     return Found(length, cycle, False, False)
+
+
+def bounded_solve(model: cp_model.CpModel, deterministic: float, seconds: float,
+                  **parameters: int) -> tuple[cp_model.CpSolver, cp_model.CpSolverStatus, float]:
+    """(solver, status, cost) of one single-threaded CP-SAT solve of `model` within
+    `deterministic` units and `seconds` of wall time, with CP-SAT `parameters` besides;
+    the cost is its deterministic time plus `SOLVE_CHARGE`, what it takes from a budget."""
+    solver = cp_model.CpSolver()
+    solver.parameters.num_workers = 1
+    for name, value in parameters.items():
+        setattr(solver.parameters, name, value)
+    solver.parameters.max_deterministic_time = deterministic
+    solver.parameters.max_time_in_seconds = seconds
+    status = solver.solve(model)
+    return solver, status, solver.deterministic_time + SOLVE_CHARGE
 
 
 def _restrict(m: ScheduleModel, cycle: dict[int, int], a: int, b: int) -> bool:

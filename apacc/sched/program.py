@@ -41,7 +41,7 @@ from apacc.ir import graph as ir
 from apacc.ir import onchip
 from apacc.ir.blocks import Block, BlockProgram, StateVar, is_state, state_name, state_of
 from apacc.machine import APAC, Machine
-from apacc.sched.list_sched import list_schedule, wider_schedule
+from apacc.sched.list_sched import list_schedule
 from apacc.sched.regalloc import colour_intervals, live_intervals
 from apacc.sched.schedule import SCHEDULERS, Schedule
 from apacc.sched.updates import land_updates
@@ -180,9 +180,9 @@ def schedule(program: BlockProgram, machine: Machine = APAC, scheduler: str = "l
 
 WIDER = "wider"
 """The scheduler `schedule` chooses with under "cpsat" whether and which constants a
-program that may stream them streams (`_streaming`): the list schedule and its wider
-start (`list_sched.wider_schedule`), without CP-SAT's search, which then runs once, on
-the graph chosen, with what is left of the time limit (`_searched`)."""
+program that may stream them streams (`_streaming`): `cpsat_schedule` without its
+search (`searched=False`: the list schedule's wider start), which then runs once, on the
+graph chosen, with what is left of the time limit (`_searched`)."""
 
 
 def _searched(program: BlockProgram, chosen: ProgramSchedule, machine: Machine,
@@ -252,7 +252,8 @@ def _crowded(program: BlockProgram, graphs: list[tuple[nx.DiGraph, dict[str, int
     if result is None:
         return True
     s = result.blocks[0].schedule
-    return s.length > s.bounds.value and result.registers_used > budget - budget // CROWDED
+    unused = budget - result.registers_used
+    return s.length > s.bounds.value and unused * CROWDED < budget
 
 
 def _streaming(program: BlockProgram, g: nx.DiGraph, pinned: ProgramSchedule | None,
@@ -422,15 +423,13 @@ def _schedule_block(block: Block, g: nx.DiGraph, updates: dict[str, int], pool: 
     consts = ir.constants(g)
     share = budget - pool.size + len(consts)  # the scheduler's budget: its consts + values
     try:
-        if scheduler == "cpsat":
+        if scheduler in ("cpsat", WIDER):
             from apacc.sched.cpsat import cpsat_schedule  # OR-Tools loads only when asked for
 
             found = cpsat_schedule(g, machine, share, time_limit=time_limit, hint=hint,
-                                   log=log, widen=hint is None)
+                                   log=log, searched=scheduler == "cpsat")
         else:
             found = list_schedule(g, machine, share)
-        if scheduler == WIDER:
-            found = _wider(g, machine, share, found, time.monotonic() + time_limit)
     except ScheduleError as e:
         raise ScheduleError(f"{block.name} block: {e}") from None
     proxies = {state_of(g.nodes[c]["name"]): c for c in consts if is_state(g.nodes[c]["name"])}
@@ -441,18 +440,6 @@ def _schedule_block(block: Block, g: nx.DiGraph, updates: dict[str, int], pool: 
     register = allocate(g, sched, pool, placed.writer, machine, budget, block.name)
     return BlockSchedule(block.name, g, replace(sched, register=register), block.repeat,
                          dict(updates), placed.writer, placed.moved)
-
-
-def _wider(g: nx.DiGraph, machine: Machine, share: int, listed: Schedule,
-           deadline: float) -> Schedule:
-    """`list_sched.wider_schedule` of the list schedule `listed`, as CP-SAT reports a
-    start it does not search from: "optimal" on the bound, "feasible" when shorter than
-    `listed`, else "list"."""
-    found, cut = wider_schedule(g, machine, share, listed, deadline)
-    status = ("optimal" if found.length <= found.bounds.value
-              else "feasible" if found.length < listed.length else "list")
-    return replace(found, scheduler="cpsat", status=status,
-                   best_bound=found.bounds.value, cut_by_clock=cut)
 
 
 def _zero_node(g: nx.DiGraph) -> int:

@@ -27,7 +27,7 @@ from collections.abc import Callable, Mapping
 
 from ortools.sat.python import cp_model
 
-from apacc.sched.lns import SOLVE_CHARGE, ScheduleModel
+from apacc.sched.lns import ScheduleModel, bounded_solve
 
 TAILS = (40, 60, 80, 100)
 """The tail relaxations tried for each length, smallest first (cycles before the end)."""
@@ -86,12 +86,9 @@ def refuted_length(build: Callable[[set[int], dict[int, int], int], ScheduleMode
                 return length
             m = build(keep, earliest, length)
             m.model.add(m.length == length)
-            solver = cp_model.CpSolver()
-            solver.parameters.num_workers = 1
-            solver.parameters.max_deterministic_time = min(SOLVE_LIMIT, total - spent)
-            solver.parameters.max_time_in_seconds = max(0.0, deadline - time.monotonic())
-            status = solver.solve(m.model)
-            spent += solver.deterministic_time + SOLVE_CHARGE
+            _, status, cost = bounded_solve(m.model, min(SOLVE_LIMIT, total - spent),
+                                            max(0.0, deadline - time.monotonic()))
+            spent += cost
             if status == cp_model.INFEASIBLE:
                 break
         else:

@@ -156,6 +156,14 @@ def test_more_registers_never_give_a_longer_schedule(g, few, more):
     assert len(set(loose.register.values())) <= many
 
 
+def test_a_small_budget_every_register_of_which_is_taken_is_crowded():
+    # 3 constants: with 3 registers all are streamed (22 cycles); with 4 the pinned schedule
+    # used all 4, but budget // 8 = 0 unused registers counted as roomy, so nothing was
+    # streamed and the larger budget got the longer schedule (23)
+    g = random_graph(126, ops=10, inputs=2, outputs=1, consts=3)
+    assert schedule(g, registers=4).length <= schedule(g, registers=3).length == 22
+
+
 @pytest.mark.parametrize(("seed", "few", "more"), [(2, 31, 33), (3, 21, 23), (5, 33, 35)])
 def test_budget_anomalies_of_the_greedy_run_are_gone(seed, few, more):
     # the greedy run alone gave these graphs a longer schedule with two more registers

@@ -157,7 +157,8 @@ def test_cpsat_searches_once_on_the_streaming_the_wider_start_chose(monkeypatch)
     search = cpsat.cpsat_schedule
 
     def counted(*args, **kwargs):
-        calls.append(kwargs.get("hint"))
+        if kwargs.get("searched", True):  # the chooser's calls stop at the wider start
+            calls.append(kwargs.get("hint"))
         return search(*args, **kwargs)
 
     monkeypatch.setattr(cpsat, "cpsat_schedule", counted)
