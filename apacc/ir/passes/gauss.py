@@ -65,14 +65,17 @@ class GaussRotations:
     def apply(self, g: nx.DiGraph, machine) -> nx.DiGraph:
         rw = Rewriter(g)
         tried: set[frozenset[int]] = set()
+        found = None  # the quartets by angle, until a rotation changes the graph
         while True:
-            angles = _by_angle(_quartets(g))
-            angles = {k: v for k, v in angles.items() if frozenset(k) not in tried}
+            if found is None:
+                found = _by_angle(_quartets(g))
+            angles = {k: v for k, v in found.items() if frozenset(k) not in tried}
             if not angles:
                 break
             angle = min(angles, key=lambda k: (-len(angles[k]), k))
             tried.add(frozenset(angle))
-            _rotate_best(g, rw, angle, angles[angle])
+            if _rotate_best(g, rw, angle, angles[angle]):
+                found = None
         remove_dead(g)
         return g
 
