@@ -21,7 +21,8 @@ their last possible cycle, too late when several fall due together).  A second
 run replaces each height by what the first schedule allowed (`justified_heights`: how
 late the node could have issued, given where its readers went), which moves work that the
 first run left to the end, where only one unit had anything to do, to where it fits; the
-shorter of the two runs is kept.
+shorter of the two runs is kept.  At the machine's budget that run is also double-justified
+(`apacc.sched.justify`), and the justified body is one more run of the family.
 
 Register pressure is counted conservatively so that every schedule made fits the budget:
 a value holds a register from the cycle its op issues (not from its write, four cycles
@@ -54,6 +55,7 @@ from apacc.sched.bounds import (
     heights,
     lower_bounds,
 )
+from apacc.sched.justify import justify
 from apacc.sched.regalloc import most_live
 from apacc.sched.schedule import Schedule
 
@@ -115,34 +117,46 @@ def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None 
     shape = _Shape.of(g, machine, max(bounds.resource, bounds.critical_path))
     value_budget, top = budget - len(constants), machine.registers - len(constants)
     first, *others = tie_breaks(g)
-    cycle, length = shortest_run(shape, value_budget, top, bounds.value, first)
-    key = (length, shape.registers(cycle))
-    variants = [(shape, tie) for tie in others]
-    variants += [(eager_reads(shape, extra), first) for extra in EAGER_READS]
-    for variant, tie in variants:  # the shortest, then the fewest registers, then the first
-        if length <= bounds.value:
+    variants = [(eager_reads(shape, extra), first) for extra in EAGER_READS]
+    plain = len(variants)  # the error to report when every variant fails
+    variants += [(shape, tie) for tie in (first, *others)]
+    best: tuple[dict[int, int], int] | None = None
+    key = None  # (length, registers) of `best`
+    failures = {}
+    for i, (variant, tie) in enumerate(variants):  # the shortest, the fewest registers, the first
+        if best is not None and best[1] <= bounds.value:
             break
-        try:  # a variant longer than `length` loses: its runs may stop there (`shortest_run`)
-            run = shortest_run(variant, value_budget, top, bounds.value, tie, cap=length)
-        except ScheduleError:
+        try:  # a variant longer than `best` loses: its runs may stop there (`shortest_run`)
+            run = shortest_run(variant, value_budget, top, bounds.value, tie,
+                               cap=None if best is None else best[1])
+        except ScheduleError as e:
+            failures[i] = e
             continue
         run_key = (run[1], shape.registers(run[0]))
-        if run_key < key:
-            (cycle, length), key = run, run_key
+        if key is None or run_key < key:
+            best, key = run, run_key
+    if best is None:
+        raise failures[plain]
+    cycle, length = best
     status = "optimal" if length == bounds.value else "list"
     return Schedule(length=length, cycle=cycle, constants=constants, bounds=bounds,
                     scheduler="list", status=status, best_bound=bounds.value)
 
 
-EAGER_READS = (60, 120)
-"""The runs after the tie-break rankings: the first ranking with every input's height raised
-by this many cycles, so inputs are read that much sooner than their own chains ask.  An
-IB read takes a whole word, so the height rule puts off the read of an input whose readers
-are not yet urgent while both units are busy, and the chain behind it then ends the body
-late: with the full gain matrix of Eq. 13 every joint's acceleration waits for all the error
-terms (examples/capacity/puma560_full_host.apl: 369 cycles against a bound of 330; 343 at
-+60, 332 at +120; stanford_full_chip 368 -> 349, its bound; panda_full_host 603 -> 583;
-examples/ne_torques.apl 264 -> 262, its bound, at +60)."""
+EAGER_READS = (120, 60)
+"""The first runs of `list_schedule`'s family: the first tie-break ranking with every
+input's height raised by this many cycles, so inputs are read that much sooner than their
+own chains ask.  An IB read takes a whole word, so the height rule puts off the read of an
+input whose readers are not yet urgent while both units are busy, and the chain behind it
+then ends the body late: with the full gain matrix of Eq. 13 every joint's acceleration
+waits for all the error terms (examples/capacity/puma560_full_host.apl: 369 cycles against
+a bound of 330; 343 at +60, 332 at +120; stanford_full_chip 368 -> 349, its bound;
+panda_full_host 603 -> 583; examples/ne_torques.apl 264 -> 262, its bound, at +60).
+They go first because, justified (`justify`), they meet the bound most often, and the
+family stops there: +120 on the N-E example (292), the PUMA's diagonal- and full-gain
+on-chip programs, its plain host program, and Stanford's full-gain programs.  The order
+of the family changes no length (the shortest run is kept, and the family stops only at
+the bound), only which of two equal runs is kept."""
 
 
 def eager_reads(shape: _Shape, extra: int) -> _Shape:
@@ -167,7 +181,8 @@ def wider_schedule(g: nx.DiGraph, machine: Machine, registers: int, start: Sched
     critical-path bound alone, below which no body ends: every op is then urgent from the
     start, so the word with the tallest op always wins.  Each run is `_best_run` at the
     budget itself (not a family over budgets: this result need not be monotonic in the
-    budget).  A run replaces the best so far only when it is shorter; the search stops
+    budget), justified (`justify`).  A run replaces the best so far only when it is
+    shorter and fits the budget; the search stops
     at the lower bound, and when `time.monotonic()` passes `deadline` (cut: True).
     The machine's 1,100-1,400-op programs take 1-3 s of CPU for all 32 runs."""
     bounds = start.bounds
@@ -188,7 +203,7 @@ def wider_schedule(g: nx.DiGraph, machine: Machine, registers: int, start: Sched
                 except _Failed:
                     continue
                 assert run is not None  # without a cap every run ends
-                cycle, length = run
+                cycle, length = justify(shape, *run)
                 if length < best.length and shape.registers(cycle) <= value_budget:
                     best = replace(start, length=length, cycle=cycle, register={})
                     if length <= bounds.value:
@@ -319,7 +334,8 @@ def ladder(top_least: int, floor: int, reference: int) -> list[int]:
 def shortest_run(shape: _Shape, value_budget: int, top: int, bound: int,
                  tie: dict[int, int], cap: int | None = None) -> tuple[dict[int, int], int]:
     """The shortest run that fits `value_budget` value registers, from a family of runs
-    fixed by the graph alone: `_best_run` at the machine's budget `top` and at each
+    fixed by the graph alone: `_best_run` at the machine's budget `top`, that run
+    justified (`justify`: never longer, never more values live), and `_best_run` at each
     budget of `ladder` below the least budget that top run depends on.  A run fits
     every budget from the registers it uses (`most_live`) up, so a larger budget chooses
     among more runs and never gets a longer schedule.
@@ -358,9 +374,13 @@ def shortest_run(shape: _Shape, value_budget: int, top: int, bound: int,
         else:
             if run is None:  # stopped: longer than `limit`
                 continue
-            key = (run[1], shape.registers(run[0]))
-            if key[1] <= value_budget and (best_key is None or key < best_key):
-                best, best_key = run, key
+            found = [run]
+            if budget == top and run[1] > bound:
+                found.append(justify(shape, *run))
+            for candidate in found:
+                key = (candidate[1], shape.registers(candidate[0]))
+                if key[1] <= value_budget and (best_key is None or key < best_key):
+                    best, best_key = candidate, key
             if best_key is not None and best_key[0] <= bound:
                 break
         if budget == top:

@@ -233,7 +233,8 @@ STREAM_STEPS = (8, 16, 32, 64)
 "Streamed constants")."""
 
 CROWDED = 8
-"""A schedule is crowded when it leaves fewer than budget / CROWDED registers unused."""
+"""A schedule is crowded when it leaves fewer than budget / CROWDED registers unused, or
+when its pinned constants take more than half the budget."""
 
 
 def _streamable(program: BlockProgram,
@@ -246,14 +247,20 @@ def _streamable(program: BlockProgram,
 def _crowded(program: BlockProgram, graphs: list[tuple[nx.DiGraph, dict[str, int]]],
              result: ProgramSchedule | None, budget: int) -> bool:
     """Should constants be streamed: a `_streamable` program whose schedule failed, or is
-    above its lower bound with registers nearly all taken?"""
+    above its lower bound with registers nearly all taken or with more than half of them
+    pinned to constants?  (The second test sees what the first cannot: a justified list
+    schedule, `apacc.sched.justify`, holds no more values than the run it came from, and
+    often fewer, so a schedule whose runs were short of registers may end with some
+    unused: examples/capacity/panda_none_chip.apl ends with 41 of 256 unused, 623 cycles
+    against a bound of 592, and streaming 8 of its 147 constants gives 601.)"""
     if not _streamable(program, graphs):
         return False
     if result is None:
         return True
     s = result.blocks[0].schedule
     unused = budget - result.registers_used
-    return s.length > s.bounds.value and unused * CROWDED < budget
+    pinned = sum(p.what == "constant" for p in result.pool.entries)
+    return s.length > s.bounds.value and (unused * CROWDED < budget or 2 * pinned > budget)
 
 
 def _streaming(program: BlockProgram, g: nx.DiGraph, pinned: ProgramSchedule | None,

@@ -3,6 +3,7 @@ compiled program does not read are ignored with a note; any other name is an err
 did-you-mean hint (apacc/iocolumns.py, docs/container.md "declared_inputs")."""
 
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -73,7 +74,13 @@ def test_compile_stats_list_the_dropped_inputs(example, tmp_path, capsys):
     out = capsys.readouterr().out
     assert ("inputs        40 read per set point; not read (no output depends on them; a CSV "
             "may still carry them): c[1], s[1]") in out
-    assert "(list scheduler, not proven optimal)" in out  # 300 cycles, bound 299
+    assert "(list scheduler, optimal)" in out  # 292 cycles, its bound
+
+
+def test_compile_stats_say_when_the_list_schedule_is_not_proven_optimal(tmp_path, capsys):
+    source = Path(__file__).resolve().parents[2] / "examples/capacity/stanford_none_chip.apl"
+    assert main(["compile", str(source), "-o", str(tmp_path / "s.bin"), "--stats"]) == 0
+    assert "(list scheduler, not proven optimal)" in capsys.readouterr().out  # 294, bound 287
 
 
 def test_the_notebook_api_takes_every_declared_input(program, declared):

@@ -23,6 +23,7 @@ from schedkit import (
 )
 
 from apacc.errors import ScheduleError
+from apacc.machine import APAC
 from apacc.sched.cpsat import cpsat_schedule
 from apacc.sched.list_sched import list_schedule
 
@@ -83,20 +84,28 @@ def test_tight_budget_schedules_stay_valid():
     assert s.length <= list_schedule(g, registers=5).length
 
 
+SMALL_BUDGET = 9
+"""Registers for `small_improvable`: its 3 constants and 6 values."""
+
+
 def small_improvable():
-    """A graph on which the list schedule (40) is one cycle off the optimum CP-SAT proves."""
-    return random_graph(7, ops=30, inputs=5, outputs=3, locality=10)
+    """A graph on which the list schedule at `SMALL_BUDGET` registers (49) is above the
+    optimum CP-SAT proves (44; bound 43).  At the machine's budget the justified list
+    schedule is optimal on every 30-op graph of this kind that was tried."""
+    return random_graph(41, ops=30, inputs=5, outputs=3, locality=10)
 
 
 def test_cpsat_improves_on_the_list_schedule():
     g = small_improvable()
-    s = schedule(g, scheduler="cpsat", time_limit=10)
-    assert (list_schedule(g).length, s.length, s.status, s.best_bound) == (40, 39, "optimal", 39)
+    s = cpsat_schedule(g, APAC, SMALL_BUDGET, time_limit=10)
+    assert (list_schedule(g, APAC, SMALL_BUDGET).length, s.length, s.status,
+            s.best_bound) == (49, 44, "optimal", 44)
+    check(g, allocate(g, s, registers=SMALL_BUDGET), registers=SMALL_BUDGET)
 
 
 def test_same_input_same_schedule():
-    a = cpsat_schedule(small_improvable(), time_limit=10, workers=2)
-    b = cpsat_schedule(small_improvable(), time_limit=10, workers=2)
+    a = cpsat_schedule(small_improvable(), APAC, SMALL_BUDGET, time_limit=10, workers=2)
+    b = cpsat_schedule(small_improvable(), APAC, SMALL_BUDGET, time_limit=10, workers=2)
     assert a == b and a.status == "optimal"
 
 
@@ -109,7 +118,7 @@ def test_the_hint_bounds_the_result():
 
 def test_progress_is_logged():
     log = io.StringIO()
-    cpsat_schedule(small_improvable(), time_limit=10, log=log)
+    cpsat_schedule(small_improvable(), APAC, SMALL_BUDGET, time_limit=10, log=log)
     line = log.getvalue().splitlines()[0]
     assert "length" in line and "bound" in line and "gap" in line
 

@@ -162,7 +162,7 @@ def test_cpsat_searches_once_on_the_streaming_the_wider_start_chose(monkeypatch)
         return search(*args, **kwargs)
 
     monkeypatch.setattr(cpsat, "cpsat_schedule", counted)
-    compiled = compile_text(SOURCE, "c.apl", Options(registers=9, scheduler="cpsat",
+    compiled = compile_text(SOURCE, "c.apl", Options(registers=8, scheduler="cpsat",
                                                      time_limit=4))
     assert compiled.stats["constants_streamed"] > 0 and len(calls) == 1
     assert calls[0] is not None  # it starts from the chosen schedule
