@@ -39,6 +39,7 @@ from typing import TextIO
 import networkx as nx
 from ortools.sat.python import cp_model
 
+from apacc.errors import ScheduleError
 from apacc.ir import graph as ir
 from apacc.machine import APAC, TYPE1_UNITS, TYPE2_UNITS, Machine
 from apacc.progress import timed
@@ -95,6 +96,7 @@ def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None
     if lower >= start.length:
         return replace(start, scheduler="cpsat", status="optimal", best_bound=lower,
                        cut_by_clock=widening_cut)
+    seed_start = _search_start(g, machine, budget, start, deadline)
 
     def search(worker: int) -> Found:
         models: dict[int, _Model] = {}  # the whole model of the current horizon
@@ -106,7 +108,7 @@ def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None
                                          replace(start, length=horizon, cycle=cycle))
             return models[horizon].hinted(cycle)
 
-        found = neighbourhood_search(build, start.length, dict(start.cycle),
+        found = neighbourhood_search(build, seed_start.length, dict(seed_start.cycle),
                                      lower, seed + worker,
                                      BUDGET_PER_SECOND * time_limit, deadline, log, worker)
         if found.cut and log is not None:
@@ -128,6 +130,24 @@ def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None
     return replace(start, length=best.length, cycle=best.cycle, scheduler="cpsat",
                    status="optimal" if proven >= best.length else "feasible",
                    best_bound=min(proven, best.length), cut_by_clock=cut)
+
+
+def _search_start(g: nx.DiGraph, machine: Machine, budget: int, start: Schedule,
+                  deadline: float) -> Schedule:
+    """Where the neighbourhood search starts: the wider start of the list schedule made
+    without justified runs (`list_schedule(justified=False)`), when that is valid for the
+    budget, else `start`.  A justified body is packed so tightly that windows of it rarely
+    rearrange into a shorter one: on examples/capacity/puma560_full_host.apl the search
+    from the justified list schedule (331 cycles) found nothing in 50 s, and from the
+    unjustified one (336) it reached 330, the bound.  The result is never longer than
+    `start`: a search that ends longer keeps `start` (`cpsat_schedule`)."""
+    try:
+        raw = replace(list_schedule(g, machine, budget, justified=False), register={})
+    except ScheduleError:
+        return start
+    if raw.length <= start.length:
+        return start
+    return wider_schedule(g, machine, budget, raw, deadline)[0]
 
 
 def refuted_bound(g: nx.DiGraph, machine: Machine, budget: int, start: Schedule,

@@ -41,12 +41,18 @@ class BodyTables(Protocol):
     node's kind, distinct value operands, readers, latency and write offset (the nodes
     that write a register only), and the machine."""
 
-    machine: Machine
-    kind: Mapping[int, str]
-    operands: Mapping[int, Sequence[int]]
-    readers: Mapping[int, Sequence[int]]
-    latency: Mapping[int, int]
-    offset: Mapping[int, int]
+    @property
+    def machine(self) -> Machine: ...
+    @property
+    def kind(self) -> Mapping[int, str]: ...
+    @property
+    def operands(self) -> Mapping[int, Sequence[int]]: ...
+    @property
+    def readers(self) -> Mapping[int, Sequence[int]]: ...
+    @property
+    def latency(self) -> Mapping[int, int]: ...
+    @property
+    def offset(self) -> Mapping[int, int]: ...
 
 
 def justify(tables: BodyTables, cycle: Mapping[int, int], length: int,

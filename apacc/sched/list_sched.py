@@ -96,9 +96,12 @@ budget's margin over the order's pressure: it never gets stuck when the budget c
 that pressure."""
 
 
-def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None = None
-                  ) -> Schedule:
+def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None = None,
+                  justified: bool = True) -> Schedule:
     """A valid loop-body schedule for graph `g` (registers not yet assigned).
+
+    `justified=False` leaves the justified runs out of the family (`shortest_run`): the
+    start the CP-SAT scheduler's neighbourhood search leaves best (`apacc.sched.cpsat`).
 
     `registers` is the register budget (default: all of the machine's), shared by the
     constants and the live values.  The result is the shortest of a family of runs that
@@ -128,7 +131,7 @@ def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None 
             break
         try:  # a variant longer than `best` loses: its runs may stop there (`shortest_run`)
             run = shortest_run(variant, value_budget, top, bounds.value, tie,
-                               cap=None if best is None else best[1])
+                               cap=None if best is None else best[1], justified=justified)
         except ScheduleError as e:
             failures[i] = e
             continue
@@ -181,7 +184,8 @@ def wider_schedule(g: nx.DiGraph, machine: Machine, registers: int, start: Sched
     critical-path bound alone, below which no body ends: every op is then urgent from the
     start, so the word with the tallest op always wins.  Each run is `_best_run` at the
     budget itself (not a family over budgets: this result need not be monotonic in the
-    budget), justified (`justify`).  A run replaces the best so far only when it is
+    budget), not justified (`justify` costs up to seconds a run on the largest programs,
+    which the search needs more).  A run replaces the best so far only when it is
     shorter and fits the budget; the search stops
     at the lower bound, and when `time.monotonic()` passes `deadline` (cut: True).
     The machine's 1,100-1,400-op programs take 1-3 s of CPU for all 32 runs."""
@@ -203,7 +207,7 @@ def wider_schedule(g: nx.DiGraph, machine: Machine, registers: int, start: Sched
                 except _Failed:
                     continue
                 assert run is not None  # without a cap every run ends
-                cycle, length = justify(shape, *run)
+                cycle, length = run
                 if length < best.length and shape.registers(cycle) <= value_budget:
                     best = replace(start, length=length, cycle=cycle, register={})
                     if length <= bounds.value:
@@ -332,7 +336,8 @@ def ladder(top_least: int, floor: int, reference: int) -> list[int]:
 
 
 def shortest_run(shape: _Shape, value_budget: int, top: int, bound: int,
-                 tie: dict[int, int], cap: int | None = None) -> tuple[dict[int, int], int]:
+                 tie: dict[int, int], cap: int | None = None, justified: bool = True
+                 ) -> tuple[dict[int, int], int]:
     """The shortest run that fits `value_budget` value registers, from a family of runs
     fixed by the graph alone: `_best_run` at the machine's budget `top`, that run
     justified (`justify`: never longer, never more values live), and `_best_run` at each
@@ -375,7 +380,7 @@ def shortest_run(shape: _Shape, value_budget: int, top: int, bound: int,
             if run is None:  # stopped: longer than `limit`
                 continue
             found = [run]
-            if budget == top and run[1] > bound:
+            if justified and budget == top and run[1] > bound:
                 found.append(justify(shape, *run))
             for candidate in found:
                 key = (candidate[1], shape.registers(candidate[0]))

@@ -149,3 +149,26 @@ def test_the_time_limit_holds_beside_cpu_bound_processes():
     # when the busy processes leave it enough of the cores, the deterministic limit, so
     # whether the clock cut it depends on the machine (it asserted the cut before, and
     # failed on a less loaded machine); the bound on the wall time is what must hold.
+
+
+def test_the_search_starts_from_the_list_schedule_made_without_justified_runs():
+    # a justified body rarely rearranges into a shorter one, window by window
+    # (examples/capacity/puma560_full_host.apl: 331 from the justified start for 50 s,
+    # 330 from the unjustified 336)
+    from apacc.sched.cpsat import _search_start
+    from apacc.sched.list_sched import wider_schedule
+
+    g = random_graph(36, ops=60, inputs=5, outputs=3)
+    start = list_schedule(g)
+    raw = list_schedule(g, justified=False)
+    assert (start.length, raw.length) == (43, 45)
+    later = time.monotonic() + 60
+    seed = _search_start(g, APAC, APAC.registers, start, later)
+    assert seed == wider_schedule(g, APAC, APAC.registers, raw, later)[0]
+    assert seed.cycle != start.cycle  # another schedule (43 cycles as well, here)
+    check(g, allocate(g, seed))
+    s = cpsat_schedule(g, time_limit=10, workers=1)
+    assert s.length <= start.length
+    check(g, allocate(g, s))
+    # a start no longer than the unjustified list schedule is searched from itself
+    assert _search_start(g, APAC, APAC.registers, raw, later) == raw

@@ -3,13 +3,23 @@ independent verifier, whatever the graph and the register budget; it is never be
 lower bound, optimal on shapes whose optimum is worked out by hand, deterministic, and
 when the budget binds it delays ops rather than failing."""
 
+from types import SimpleNamespace
 from unittest import mock
 
 import networkx as nx
 import pytest
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
-from schedkit import chain, chains, graphs, independent, random_graph, schedule, scheduled
+from schedkit import (
+    chain,
+    chains,
+    graphs,
+    independent,
+    plain,
+    random_graph,
+    schedule,
+    scheduled,
+)
 
 from apacc.errors import ScheduleError
 from apacc.ir import graph as ir
@@ -25,6 +35,7 @@ from apacc.sched.list_sched import (
     shortest_run,
     tie_breaks,
 )
+from apacc.sched.program import _crowded as crowded
 from apacc.sched.regalloc import cycle_intervals, most_live
 
 
@@ -268,3 +279,23 @@ def test_runs_resumed_late_on_a_busy_input_bus_are_the_runs_made_afresh(seed, wr
     g = random_graph(seed, ops=120, inputs=8, outputs=4, locality=30)
     machine = Machine(rf_writes_per_cycle=writes)
     assert assert_resumed_runs_are_fresh_runs(g, machine, 0, [40, 30, 25, 20, 15, 12, 10])
+
+
+def test_a_program_whose_constants_take_half_the_budget_is_crowded():
+    # A justified schedule may end with registers unused that its runs lacked
+    # (examples/capacity/panda_none_chip.apl: 41 of 256 unused, 623 cycles against a bound
+    # of 592; streaming 8 of its 147 constants gives 601), so the share of the budget
+    # pinned to constants counts too.
+    g = random_graph(1, ops=20, consts=3)
+    graphs = [(g, {})]
+
+    def result(length, used, constants):
+        body = SimpleNamespace(length=length, bounds=SimpleNamespace(value=40))
+        pool = SimpleNamespace(entries=[SimpleNamespace(what="constant")] * constants)
+        return SimpleNamespace(blocks=[SimpleNamespace(schedule=body)], registers_used=used,
+                               pool=pool)
+
+    assert crowded(plain(g), graphs, result(45, 200, 129), 256)  # 129 of 256 pinned
+    assert not crowded(plain(g), graphs, result(45, 200, 128), 256)  # half: not more
+    assert crowded(plain(g), graphs, result(45, 250, 10), 256)  # 6 unused < 256 / 8
+    assert not crowded(plain(g), graphs, result(40, 250, 200), 256)  # on its bound
