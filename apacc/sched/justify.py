@@ -99,7 +99,7 @@ class _Body:
             steps[start] += 1
             steps[self.end[v]] -= 1
         self.live = np.cumsum(steps)  # values live in each cycle: [write lands, end)
-        self.cap = int(self.live.max()) if registers is None else registers
+        self.cap = int(np.max(self.live)) if registers is None else registers
 
     def _place(self, n: int, at: int, step: int = 1) -> None:
         """Put n in cycle `at` (step 1) or lift it out of its slot (step -1)."""
@@ -164,7 +164,7 @@ class _Body:
             if not self._fits(n, at):
                 continue
             raised = self._shift_live(n, at)
-            if all(self.live[lo:hi].max() <= self.cap for lo, hi in raised):
+            if all(np.max(self.live[lo:hi]) <= self.cap for lo, hi in raised):
                 self._place(n, at)
                 return
             self._shift_live(n, old)
