@@ -135,12 +135,13 @@ def cpsat_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None
 def _search_start(g: nx.DiGraph, machine: Machine, budget: int, start: Schedule,
                   deadline: float) -> Schedule:
     """Where the neighbourhood search starts: the wider start of the list schedule made
-    without justified runs (`list_schedule(justified=False)`), when that is valid for the
-    budget, else `start`.  A justified body is packed so tightly that windows of it rarely
-    rearrange into a shorter one: on examples/capacity/puma560_full_host.apl the search
-    from the justified list schedule (331 cycles) found nothing in 50 s, and from the
-    unjustified one (336) it reached 330, the bound.  The result is never longer than
-    `start`: a search that ends longer keeps `start` (`cpsat_schedule`)."""
+    without justified runs (`list_schedule(justified=False)`) when that schedule is longer
+    than `start`, else `start` itself.  A justified body is packed so tightly that
+    windows of it rarely rearrange into a shorter one: on
+    examples/capacity/puma560_full_host.apl the search from the justified list schedule
+    (331 cycles) found nothing in 50 s, and from the unjustified one (336) it reached
+    330, the bound.  The result is never longer than `start`: a search that ends longer
+    keeps `start` (`cpsat_schedule`)."""
     try:
         raw = replace(list_schedule(g, machine, budget, justified=False), register={})
     except ScheduleError:
