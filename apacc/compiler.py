@@ -189,8 +189,8 @@ def program_stats(sched: ProgramSchedule, options: Options) -> dict:
     proven = sum(b.repeat * b.schedule.best_bound for b in sched.blocks) + len(sched.blocks) - 1
     stats = {
         **counts,
-        "constants": sum(p.what == "constant" for p in sched.pool.entries) + len(sched.streamed),
-        "constants_pinned": sum(p.what == "constant" for p in sched.pool.entries),
+        "constants": sched.pool.pinned_constants + len(sched.streamed),
+        "constants_pinned": sched.pool.pinned_constants,
         "constants_streamed": len(sched.streamed),
         **totals,
         "registers_used": sched.registers_used,

@@ -121,25 +121,26 @@ def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None 
     value_budget, top = budget - len(constants), machine.registers - len(constants)
     first, *others = tie_breaks(g)
     variants = [(eager_reads(shape, extra), first) for extra in EAGER_READS]
-    plain = len(variants)  # the error to report when every variant fails
     variants += [(shape, tie) for tie in (first, *others)]
     best: tuple[dict[int, int], int] | None = None
     key = None  # (length, registers) of `best`
-    failures = {}
-    for i, (variant, tie) in enumerate(variants):  # the shortest, the fewest registers, the first
+    failure = None  # the plain first ranking's: the error to report when every variant fails
+    for variant, tie in variants:  # the shortest, then the fewest registers, then the first
         if best is not None and best[1] <= bounds.value:
             break
         try:  # a variant longer than `best` loses: its runs may stop there (`shortest_run`)
             run = shortest_run(variant, value_budget, top, bounds.value, tie,
                                cap=None if best is None else best[1], justified=justified)
         except ScheduleError as e:
-            failures[i] = e
+            if variant is shape and tie is first:
+                failure = e
             continue
         run_key = (run[1], shape.registers(run[0]))
         if key is None or run_key < key:
             best, key = run, run_key
     if best is None:
-        raise failures[plain]
+        assert failure is not None  # the plain first ranking failed too
+        raise failure
     cycle, length = best
     status = "optimal" if length == bounds.value else "list"
     return Schedule(length=length, cycle=cycle, constants=constants, bounds=bounds,

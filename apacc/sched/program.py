@@ -70,6 +70,11 @@ class Pool:
     def size(self) -> int:
         return len(self.entries)
 
+    @property
+    def pinned_constants(self) -> int:
+        """Registers that hold a constant word (the rest hold states)."""
+        return sum(p.what == "constant" for p in self.entries)
+
     def constant(self, word: int) -> int:
         return self._constants()[word]
 
@@ -259,8 +264,8 @@ def _crowded(program: BlockProgram, graphs: list[tuple[nx.DiGraph, dict[str, int
         return True
     s = result.blocks[0].schedule
     unused = budget - result.registers_used
-    pinned = sum(p.what == "constant" for p in result.pool.entries)
-    return s.length > s.bounds.value and (unused * CROWDED < budget or 2 * pinned > budget)
+    return s.length > s.bounds.value and (unused * CROWDED < budget
+                                          or 2 * result.pool.pinned_constants > budget)
 
 
 def _streaming(program: BlockProgram, g: nx.DiGraph, pinned: ProgramSchedule | None,
@@ -334,7 +339,7 @@ def pm_overflow(result: ProgramSchedule, machine: Machine) -> str:
     least = prologue + jump + sum(b.schedule.bounds.value for b in result.blocks)
     used = ", ".join(f"{b.name} block {b.schedule.length} (lower bound "
                      f"{b.schedule.bounds.value})" for b in result.blocks)
-    constants = sum(p.what == "constant" for p in result.pool.entries)
+    constants = result.pool.pinned_constants
     if least > machine.pm_words:
         hint = ("no schedule of these blocks fits: compute less on the APAC (e.g. sin/cos "
                 "from the host, apacc gen --sincos host) or move work to the host")
