@@ -35,6 +35,7 @@ from apacc.sched.list_sched import (
     shortest_run,
     tie_breaks,
 )
+from apacc.sched.program import Pinned, Pool
 from apacc.sched.program import _crowded as crowded
 from apacc.sched.regalloc import cycle_intervals, most_live
 
@@ -291,7 +292,7 @@ def test_a_program_whose_constants_take_half_the_budget_is_crowded():
 
     def result(length, used, constants):
         body = SimpleNamespace(length=length, bounds=SimpleNamespace(value=40))
-        pool = SimpleNamespace(entries=[SimpleNamespace(what="constant")] * constants)
+        pool = Pool(tuple(Pinned(r, "constant", "", r) for r in range(constants)))
         return SimpleNamespace(blocks=[SimpleNamespace(schedule=body)], registers_used=used,
                                pool=pool)
 
