@@ -26,6 +26,15 @@ class WriteRes:
 TYPE1_UNITS = frozenset({"au", "mu"})
 TYPE2_UNITS = frozenset({"ib", "ob"})
 
+OP_UNITS = {"add": "au", "mul": "mu", "input": "ib", "output": "ob"}
+"""The unit each IR op kind that issues in a word issues on (docs/isa.md, "Word formats")."""
+
+TYPE1_OPS = tuple(kind for kind, unit in OP_UNITS.items() if unit in TYPE1_UNITS)
+"""The op kinds of a type-1 word, one per unit: ("add", "mul")."""
+
+TYPE2_OPS = tuple(kind for kind, unit in OP_UNITS.items() if unit in TYPE2_UNITS)
+"""The op kinds of a type-2 word, the transfers: ("input", "output")."""
+
 
 def word_conflict(units) -> str | None:
     """The word-format rule (docs/isa.md, "Word formats"): one word issues at most one op
@@ -109,10 +118,10 @@ class Machine:
         kinds that issue in a word and write a register ("input", "add", "mul"), and
         "output" (an OB transfer writes no register; its latency is 0)."""
         return {
-            "input": WriteRes("ib", self.ib_latency, self.ib_latency - 1),
-            "add": WriteRes("au", self.au_latency, self.au_write_offset),
-            "mul": WriteRes("mu", self.mu_latency, self.mu_write_offset),
-            "output": WriteRes("ob", 0, None),
+            "input": WriteRes(OP_UNITS["input"], self.ib_latency, self.ib_latency - 1),
+            "add": WriteRes(OP_UNITS["add"], self.au_latency, self.au_write_offset),
+            "mul": WriteRes(OP_UNITS["mul"], self.mu_latency, self.mu_write_offset),
+            "output": WriteRes(OP_UNITS["output"], 0, None),
         }
 
     def latency(self, kind: str) -> int:

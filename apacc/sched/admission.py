@@ -26,7 +26,7 @@ from apacc.arith import FLOAT32_MAX
 from apacc.errors import ScheduleError
 from apacc.ir import graph as ir
 from apacc.ir.blocks import is_transfer
-from apacc.machine import Machine
+from apacc.machine import TYPE1_OPS, Machine
 
 
 def words_lower_bound(g: nx.DiGraph, machine: Machine) -> int:
@@ -46,7 +46,7 @@ def longest_chain(g: nx.DiGraph, machine: Machine) -> int:
     issue: dict[int, int] = {}
     for n in ir.topological(g):
         d = g.nodes[n]
-        if d["op"] in ("add", "mul"):
+        if d["op"] in TYPE1_OPS:
             issue[n] = max((issue[a] + machine.latency(g.nodes[a]["op"])
                             for a in d["args"] if a in issue), default=0)
     return max(issue.values(), default=-2) + 2

@@ -31,11 +31,10 @@ import numpy as np
 
 from apacc.errors import ScheduleError
 from apacc.ir import graph as ir
-from apacc.machine import APAC, Machine
+from apacc.machine import APAC, TYPE1_OPS, Machine
 from apacc.sched.schedule import Bounds
 
 SCHEDULED_OPS = ("input", "add", "mul", "output")
-UNIT_OPS = ("add", "mul")
 VALUE_OPS = ("input", "add", "mul")
 
 
@@ -137,7 +136,7 @@ def heights(g: nx.DiGraph, machine: Machine = APAC, in_body: bool = True) -> dic
         readers = ir.users(g, n)
         if readers:
             h[n] = machine.latency(kind) + max(h[u] for u in readers)
-        elif kind in UNIT_OPS:
+        elif kind in TYPE1_OPS:
             h[n] = machine.write_offset(kind) + 1 if in_body else 2
         else:
             h[n] = 1

@@ -41,7 +41,7 @@ from ortools.sat.python import cp_model
 
 from apacc.errors import ScheduleError
 from apacc.ir import graph as ir
-from apacc.machine import APAC, TYPE1_UNITS, TYPE2_UNITS, Machine
+from apacc.machine import APAC, TYPE1_OPS, TYPE2_OPS, Machine
 from apacc.progress import timed
 from apacc.sched.bounds import earliest_cycles, heights
 from apacc.sched.list_sched import list_schedule, wider_schedule
@@ -257,9 +257,8 @@ class _Model:
         adds with the IB reads, of the muls with the IB reads, and the same with the OB
         writes (with (U), exactly the rule; NoOverlap propagates it far faster than a
         cumulative of demands 1 and 2 would)."""
-        table = self.m.write_res
-        for unit in (k for k in ("add", "mul") if table[k].unit in TYPE1_UNITS):
-            for transfer in (k for k in ("input", "output") if table[k].unit in TYPE2_UNITS):
+        for unit in TYPE1_OPS:
+            for transfer in TYPE2_OPS:
                 ops, moves = self.of(unit), self.of(transfer)
                 if ops and moves:
                     self.model.add_no_overlap([self.unit(n) for n in ops + moves])

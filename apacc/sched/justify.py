@@ -30,10 +30,13 @@ from typing import Protocol
 
 import numpy as np
 
-from apacc.machine import Machine
+from apacc.machine import TYPE1_OPS, TYPE2_OPS, Machine
 
-UNIT_INDEX = {"add": 0, "mul": 1, "input": 2, "output": 3}
-"""A word's slots: the AU, the MU (type 1), the IB and the OB (type 2)."""
+SLOT = {kind: i for i, kind in enumerate((*TYPE1_OPS, *TYPE2_OPS))}
+"""A word's slots, the type-1 ones (AU, MU) first, then the transfers (IB, OB)."""
+
+TYPE1_SLOTS = len(TYPE1_OPS)
+"""Slots below this index hold a type-1 op."""
 
 
 class BodyTables(Protocol):
@@ -81,9 +84,9 @@ class _Body:
                  registers: int | None):
         self.t, self.length = tables, length
         self.cycle = cycle
-        self.unit = {n: UNIT_INDEX[k] for n, k in tables.kind.items()}
+        self.unit = {n: SLOT[k] for n, k in tables.kind.items()}
         self.rf_writes = tables.machine.rf_writes_per_cycle
-        self.slots: list[list[int | None]] = [[None] * 4 for _ in range(length)]
+        self.slots: list[list[int | None]] = [[None] * len(SLOT) for _ in range(length)]
         self.type1 = [0] * length  # adds and multiplies in each word
         self.type2 = [0] * length  # IB reads and OB writes in each word
         reach = max(tables.offset.values(), default=0) + 1
@@ -105,7 +108,7 @@ class _Body:
         """Put n in cycle `at` (step 1) or lift it out of its slot (step -1)."""
         unit = self.unit[n]
         self.slots[at][unit] = n if step > 0 else None
-        (self.type1 if unit < 2 else self.type2)[at] += step
+        (self.type1 if unit < TYPE1_SLOTS else self.type2)[at] += step
         if n in self.t.offset:
             self.landing[at + self.t.offset[n]] += step
         if step > 0:
@@ -116,7 +119,7 @@ class _Body:
         unit = self.unit[n]
         if self.slots[at][unit] is not None:
             return False
-        if unit < 2:
+        if unit < TYPE1_SLOTS:
             if self.type2[at] or at >= self.length - 1:
                 return False
         elif self.type1[at]:
@@ -198,5 +201,5 @@ class _Body:
         end = 1
         offset = self.t.offset
         for n, at in self.cycle.items():
-            end = max(end, at + (2 if self.unit[n] < 2 else 1), at + offset.get(n, 0) + 1)
+            end = max(end, at + (2 if self.unit[n] < TYPE1_SLOTS else 1), at + offset.get(n, 0) + 1)
         return dict(self.cycle), end

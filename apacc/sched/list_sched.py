@@ -49,7 +49,7 @@ import networkx as nx
 
 from apacc.errors import ScheduleError
 from apacc.ir import graph as ir
-from apacc.machine import APAC, Machine
+from apacc.machine import APAC, TYPE1_OPS, Machine
 from apacc.sched.bounds import (
     VALUE_OPS,
     heights,
@@ -66,13 +66,10 @@ CUT_EVERY = 8
 """A run that may be cut short (`_ListScheduler.cap`) checks its lower bound
 (`_ListScheduler._beyond`) every this many cycles."""
 
-UNITS = ("add", "mul")
-"""The ops of a type-1 word: one on the AU, one on the MU."""
-
 LEVEL_ROWS = {"add": 0, "mul": 1, "input": 2}
 """The rows of `_Shape.levels`: the kinds `_ListScheduler._beyond` counts by height."""
 
-PRESSURE_MARGIN = len(UNITS)
+PRESSURE_MARGIN = len(TYPE1_OPS)
 """The budget binds when fewer registers are free than one type-1 word can claim."""
 
 WINDOW_REACH = 3
@@ -598,7 +595,7 @@ class _ListScheduler:
                     "ready operation needs one more")
             for n in word:
                 self._issue(n, t)
-                if kind[n] in UNITS:
+                if kind[n] in TYPE1_OPS:
                     last_type1 = t
                     if not readers[n]:
                         end = max(end, t + offset[n] + 1)
@@ -671,7 +668,7 @@ class _ListScheduler:
         self.binds = True if self.always_binding else None
         self.bus_waits = False
         type1: list[int] = []
-        for unit in UNITS:  # the type-1 word
+        for unit in TYPE1_OPS:  # the type-1 word
             best = self._best_ready(unit, type1, t)
             if best is not None:
                 type1.append(best)
@@ -687,7 +684,7 @@ class _ListScheduler:
         slack1, slack2 = self._slack(type1, t), self._slack(type2, t)
         if min(slack1, slack2) <= 0 and slack1 != slack2:
             return type1 if slack1 < slack2 else type2
-        if len(type1) == len(UNITS):
+        if len(type1) == len(TYPE1_OPS):
             return type1
         if self.kind[type2[-1]] == "input":  # an unread input goes last (`_type2_word`)
             return type2
@@ -1056,7 +1053,7 @@ def tie_breaks(g: nx.DiGraph) -> tuple[dict[int, int], ...]:
     examples/ne_dynamics.apl.  No one order is best on every program (each alone made
     some of the generated arms of bench/gen_bench.py longer), so all are run."""
     index = {n: i for i, n in enumerate(g.nodes)}
-    units = sum(1 << index[n] for n in g.nodes if ir.op(g, n) in UNITS)
+    units = sum(1 << index[n] for n in g.nodes if ir.op(g, n) in TYPE1_OPS)
     below: dict[int, int] = {}
     for n in reversed(ir.topological(g)):
         mask = 0

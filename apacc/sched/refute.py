@@ -27,6 +27,7 @@ from collections.abc import Callable, Mapping
 
 from ortools.sat.python import cp_model
 
+from apacc.machine import TYPE1_OPS
 from apacc.sched.lns import ScheduleModel, bounded_solve
 
 TAILS = (40, 60, 80, 100)
@@ -50,7 +51,7 @@ def counting_releases(kind: Mapping[int, str], height: Mapping[int, int],
         counts.update(kind[n] for n in by_height.get(b + 1, ()))
         if counts["output"] or not counts:
             continue
-        for unit in ("add", "mul"):
+        for unit in TYPE1_OPS:
             if counts[unit] + counts["input"] != length - b:
                 continue
             if counts[unit] < max(counts["add"], counts["mul"]):

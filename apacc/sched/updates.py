@@ -30,10 +30,8 @@ from dataclasses import dataclass, field
 import networkx as nx
 
 from apacc.ir import graph as ir
-from apacc.machine import Machine, word_conflict
+from apacc.machine import TYPE1_OPS, Machine, word_conflict
 from apacc.sched.bounds import VALUE_OPS
-
-UNITS = ("add", "mul")
 
 
 @dataclass
@@ -69,7 +67,7 @@ def land_updates(g: nx.DiGraph, cycle: dict[int, int], length: int,
             break
         for x in late:
             v = updates[x]
-            how[x] = "move" if ir.op(g, v) in UNITS and not g.out_degree(v) else "copy"
+            how[x] = "move" if ir.op(g, v) in TYPE1_OPS and not g.out_degree(v) else "copy"
     writer = {}
     for x in sorted(updates):
         if how[x] == "copy":
@@ -176,7 +174,7 @@ class _Slots:
     def __init__(self, g: nx.DiGraph, cycle: dict[int, int], machine: Machine):
         self.machine = machine
         self.busy = {unit: Counter(t for n, t in cycle.items() if ir.op(g, n) == unit)
-                     for unit in UNITS}
+                     for unit in TYPE1_OPS}
         self.units: dict[int, list[str]] = defaultdict(list)  # the other ops' units
         for n, t in cycle.items():
             if ir.op(g, n) in ("input", "output"):
@@ -186,7 +184,7 @@ class _Slots:
 
     def fits(self, unit: str, t: int, length: int) -> bool:
         lands = t + self.machine.write_offset(unit)
-        word = [*self.units[t], *(self.machine.write_res[u].unit for u in UNITS
+        word = [*self.units[t], *(self.machine.write_res[u].unit for u in TYPE1_OPS
                                    for _ in range(self.busy[u][t]))]
         return (lands <= length - 1
                 and word_conflict([*word, self.machine.write_res[unit].unit]) is None
