@@ -22,7 +22,9 @@ run replaces each height by what the first schedule allowed (`justified_heights`
 late the node could have issued, given where its readers went), which moves work that the
 first run left to the end, where only one unit had anything to do, to where it fits; the
 shorter of the two runs is kept.  At the machine's budget that run is also double-justified
-(`apacc.sched.justify`), and the justified body is one more run of the family.
+(`apacc.sched.justify`), and the justified body is one more run of the family.  A family
+that ends above the lower bound gets `PERTURBED_RUNS` more, with seeded random heights
+(`perturbed_runs`).
 
 Register pressure is counted conservatively so that every schedule made fits the budget:
 a value holds a register from the cycle its op issues (not from its write, four cycles
@@ -40,8 +42,10 @@ from __future__ import annotations
 
 import bisect
 import heapq
+import random
 import sys
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass, replace
 from functools import cached_property
 
@@ -138,6 +142,13 @@ def list_schedule(g: nx.DiGraph, machine: Machine = APAC, registers: int | None 
     if best is None:
         assert failure is not None  # the plain first ranking failed too
         raise failure
+    if best[1] > bounds.value:
+        for run in perturbed_runs(shape, top, bounds.value, first, justified):
+            run_key = (run[1], shape.registers(run[0]))
+            if run_key[1] <= value_budget and (key is None or run_key < key):
+                best, key = run, run_key
+                if run[1] <= bounds.value:
+                    break
     cycle, length = best
     status = "optimal" if length == bounds.value else "list"
     return Schedule(length=length, cycle=cycle, constants=constants, bounds=bounds,
@@ -158,6 +169,48 @@ family stops there: +120 on the N-E example (292), the PUMA's diagonal- and full
 on-chip programs, its plain host program, and Stanford's full-gain programs.  The order
 of the family changes no length (the shortest run is kept, and the family stops only at
 the bound), only which of two equal runs is kept."""
+
+
+PERTURBED_RUNS = 8
+"""How many perturbed runs (`perturbed_runs`) `list_schedule` adds to its family when the
+family ends above the lower bound."""
+
+PERTURBATION = 2
+"""A perturbed run adds to each node's height a whole number of cycles drawn from
+[0, PERTURBATION]."""
+
+PERTURBED_READS = (0, 60, 120)
+"""The input height raises (`eager_reads`) of the perturbed runs, in turn."""
+
+PERTURBATION_SEED = 0
+"""The seed of `perturbed_runs`' draws."""
+
+
+def perturbed_runs(shape: _Shape, budget: int, bound: int, tie: dict[int, int],
+                   justified: bool) -> Iterator[tuple[dict[int, int], int]]:
+    """`PERTURBED_RUNS` runs (cycles, length) at value budget `budget`, each `_best_run`
+    with every node's height raised by a seeded random 0..`PERTURBATION` cycles and the
+    inputs' by `PERTURBED_READS` in turn, then justified (`justify`) when `justified`:
+    biased random sampling (Kolisch and Hartmann, "Heuristic algorithms for solving the
+    resource-constrained project scheduling problem", 1999) around the height rule.
+    The deterministic family ended above the bound on 12 of the 18 capacity programs,
+    most by one to four cycles, where a choice between ops a cycle or two apart in
+    height decides which chain ends late; the perturbed runs make other such choices
+    (docs/scheduling.md, "Perturbed runs").  The draws depend on the graph alone (a fixed
+    seed, the nodes in the graph's order), so the runs are the same on every machine and
+    for every budget of `list_schedule`; a run whose every strategy fails is left out."""
+    draw = random.Random(PERTURBATION_SEED)
+    for i in range(PERTURBED_RUNS):
+        noisy = replace(shape, height={n: h + draw.randint(0, PERTURBATION)
+                                       for n, h in shape.height.items()})
+        extra = PERTURBED_READS[i % len(PERTURBED_READS)]
+        try:
+            run, _ = _best_run(eager_reads(noisy, extra) if extra else noisy, budget,
+                               bound, tie)
+        except _Failed:
+            continue
+        assert run is not None  # without a cap every run ends
+        yield justify(shape, *run) if justified else run
 
 
 def eager_reads(shape: _Shape, extra: int) -> _Shape:

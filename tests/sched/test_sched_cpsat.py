@@ -158,14 +158,14 @@ def test_the_search_starts_from_the_list_schedule_made_without_justified_runs():
     from apacc.sched.cpsat import _search_start
     from apacc.sched.list_sched import wider_schedule
 
-    g = random_graph(36, ops=60, inputs=5, outputs=3)
+    g = random_graph(24, ops=60, inputs=5, outputs=3)
     start = list_schedule(g)
     raw = list_schedule(g, justified=False)
-    assert (start.length, raw.length) == (43, 45)
+    assert (start.length, raw.length) == (42, 43)
     later = time.monotonic() + 60
     seed = _search_start(g, APAC, APAC.registers, start, later)
     assert seed == wider_schedule(g, APAC, APAC.registers, raw, later)[0]
-    assert seed.cycle != start.cycle  # another schedule (43 cycles as well, here)
+    assert seed.cycle != start.cycle  # another schedule (42 cycles as well, here)
     check(g, allocate(g, seed))
     s = cpsat_schedule(g, time_limit=10, workers=1)
     assert s.length <= start.length

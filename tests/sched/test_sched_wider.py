@@ -18,15 +18,15 @@ LATER = 10 ** 9  # a deadline no test reaches
 
 
 def improvable():
-    """A graph whose list schedule (43 cycles, bound 40) the wider runs shorten to 42."""
-    return random_graph(24, ops=60, inputs=5, outputs=3)
+    """A graph whose list schedule (44 cycles, bound 41) the wider runs shorten to 43."""
+    return random_graph(102, ops=60, inputs=5, outputs=3)
 
 
 def test_the_wider_runs_shorten_a_list_schedule_and_the_result_is_valid():
     g = improvable()
     listed = list_schedule(g)
     wider, cut = wider_schedule(g, APAC, APAC.registers, listed, LATER)
-    assert (listed.length, wider.length, listed.bounds.value, cut) == (43, 42, 40, False)
+    assert (listed.length, wider.length, listed.bounds.value, cut) == (44, 43, 41, False)
     assert wider.constants == listed.constants and wider.bounds == listed.bounds
     check(g, allocate(g, wider))
 
@@ -34,7 +34,7 @@ def test_the_wider_runs_shorten_a_list_schedule_and_the_result_is_valid():
 def test_cpsat_starts_from_the_wider_start_and_reports_it_as_its_own():
     g = improvable()
     s = cpsat_schedule(g, time_limit=2, workers=1)
-    assert s.length <= 42 and s.scheduler == "cpsat" and s.status in ("feasible", "optimal")
+    assert s.length <= 43 and s.scheduler == "cpsat" and s.status in ("feasible", "optimal")
 
 
 def test_a_start_on_the_bound_is_returned_as_it_is():
