@@ -18,7 +18,14 @@ multiply (no compare, no float-to-int), so the method is branch-free:
 3. sin r = r P(r^2), cos r = Q(r^2): degree-4 polynomials in r^2 fitted by weighted least
    squares on Chebyshev nodes of |r| <= pi/2 (1 + 1e-3) (near-minimax, absolute error),
    with float32 coefficients (constant terms exactly 1), evaluated by Horner.
-4. s = sigma sin r, c = sigma cos r (sin(r + k pi) = (-1)^k sin r, likewise cos).
+4. s = P(r^2) (sigma r), c = sigma Q(r^2) (sin(r + k pi) = (-1)^k sin r, likewise cos).
+
+Everything a joint's dynamics compute waits for its c and s, so this chain is the fill of
+every program that forms them on the chip.  sigma is ready long before the polynomials,
+so sigma r is formed while they are evaluated: c and s are readable 86 cycles after the IB
+read of q, with the same ops as (r P(r^2)) sigma, which took 91.  (Estrin's scheme for P
+and Q would take 71 cycles for one more multiply, u^2; the capacity programs keep their MU
+the busier unit, and it made six of the seven on-chip ones tried longer.)
 
 `SINCOS` is that op sequence (an `OpList`, input "q", outputs "c" and "s"); `sincos_apac`
 runs it bit for bit as the chip does; `sincos_float64` is the same method in float64
@@ -106,10 +113,10 @@ def _build() -> OpList:
     b.add("minus_b", "minus_b", out="minus_2b")
     b.add("minus_2b", 1.0, out="sigma")
     b.mul("r", "r", out="u")
+    b.mul("r", "sigma", out="r_sigma")
     sin_over_r = _horner(b, SIN_COEFFS, "u", "sin")
-    b.mul(sin_over_r, "r", out="sin_r")
     cos_r = _horner(b, COS_COEFFS, "u", "cos")
-    b.mul("sin_r", "sigma", out="s")
+    b.mul(sin_over_r, "r_sigma", out="s")
     b.mul(cos_r, "sigma", out="c")
     return b.build(("c", "s"), apac_only=True)
 

@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from apacc import arith
+from apacc.machine import APAC
 from apacc.servo import sincos
 from apacc.servo.sincos import Q_RANGE, SINCOS, sincos_apac, sincos_float64
 
@@ -69,6 +70,16 @@ def test_op_count_and_coefficients():
         assert all(float(np.float32(x)) == x for x in coeffs)
     assert abs(sincos.C1 + sincos.C2 - math.pi) < 1e-11
     assert (sincos.C1 * 2**14).is_integer()  # 16 significant bits: k C1 and q - k C1 exact
+
+
+def test_c_and_s_are_readable_86_cycles_after_the_read_of_q():
+    # the fill of every program that forms c and s on the chip (docs/servo.md); sigma r
+    # is formed while the polynomials are evaluated: (r P(r^2)) sigma took 91 cycles
+    readable = {"q": APAC.latency("input")}
+    for op in SINCOS.ops:
+        operands = [x for x in (op.a, op.b) if isinstance(x, str)]
+        readable[op.out] = max(readable[x] for x in operands) + APAC.latency(op.kind)
+    assert readable["c"] == readable["s"] == 86
 
 
 def test_reduction_needs_truncation():
