@@ -22,8 +22,8 @@ multiply (no compare, no float-to-int), so the method is branch-free:
 
 Everything a joint's dynamics compute waits for its c and s, so this chain is the fill of
 every program that forms them on the chip.  sigma is ready long before the polynomials,
-so sigma r is formed while they are evaluated: c and s are readable 86 cycles after the IB
-read of q, with the same ops as (r P(r^2)) sigma, which took 91.  (Estrin's scheme for P
+so sigma r is formed while they are evaluated: s is readable 86 cycles after the IB read
+of q, as c is, with the same ops as (r P(r^2)) sigma, which took 91.  (Estrin's scheme for P
 and Q would take 71 cycles for one more multiply, u^2; the capacity programs keep their MU
 the busier unit, and it made six of the seven on-chip ones tried longer.)
 
