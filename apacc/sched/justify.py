@@ -31,6 +31,7 @@ from typing import Protocol
 import numpy as np
 
 from apacc.machine import TYPE1_OPS, TYPE2_OPS, Machine
+from apacc.sched.regalloc import value_intervals
 
 SLOT = {kind: i for i, kind in enumerate((*TYPE1_OPS, *TYPE2_OPS))}
 """A word's slots, the type-1 ones (AU, MU) first, then the transfers (IB, OB)."""
@@ -94,13 +95,11 @@ class _Body:
         for n, at in cycle.items():
             self._place(n, at)
         steps = np.zeros(length + reach + 1, dtype=np.int64)
-        self.end: dict[int, int] = {}  # each value's last read (`regalloc.cycle_intervals`)
-        for v, offset in tables.offset.items():
-            start = cycle[v] + offset
-            reads = tables.readers[v]
-            self.end[v] = max(cycle[r] for r in reads) if reads else start + 1
+        intervals = value_intervals(cycle, tables.offset, tables.readers)
+        self.end = {v: end for v, (_, end) in intervals.items()}  # each value's last read
+        for start, end in intervals.values():
             steps[start] += 1
-            steps[self.end[v]] -= 1
+            steps[end] -= 1
         self.live = np.cumsum(steps)  # values live in each cycle: [write lands, end)
         self.cap = int(np.max(self.live)) if registers is None else registers
 

@@ -60,7 +60,7 @@ from apacc.sched.bounds import (
     lower_bounds,
 )
 from apacc.sched.justify import justify
-from apacc.sched.regalloc import most_live
+from apacc.sched.regalloc import most_live, value_intervals
 from apacc.sched.schedule import Schedule
 
 SNAPSHOT_EVERY = 32
@@ -368,13 +368,7 @@ class _Shape:
     def registers(self, cycle: dict[int, int]) -> int:
         """`most_live(cycle_intervals(g, cycle, machine))` for a run's cycles, the
         intervals built from the tables above rather than from the graph."""
-        writes, offset, readers, when = self.writes, self.offset, self.readers, cycle.__getitem__
-        intervals = {}
-        for n, t in cycle.items():
-            if writes[n]:
-                start, reads = t + offset[n], readers[n]
-                intervals[n] = (start, max(map(when, reads)) if reads else start + 1)
-        return most_live(intervals)
+        return most_live(value_intervals(cycle, self.offset, self.readers))
 
 
 def ladder(top_least: int, floor: int, reference: int) -> list[int]:

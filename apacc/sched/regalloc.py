@@ -14,7 +14,7 @@ register for the one cycle after its write.
 from __future__ import annotations
 
 import heapq
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import networkx as nx
 
@@ -34,14 +34,20 @@ def live_intervals(g: nx.DiGraph, schedule: Schedule, machine: Machine = APAC
 def cycle_intervals(g: nx.DiGraph, cycle: Mapping[int, int], machine: Machine = APAC
                     ) -> dict[int, tuple[int, int]]:
     """`live_intervals` of the issue cycles `cycle` (node -> body cycle)."""
-    intervals = {}
-    for n, t in cycle.items():
-        kind = ir.op(g, n)
-        if kind not in VALUE_OPS:
-            continue
-        start = t + machine.write_offset(kind)
-        reads = [cycle[u] for u in ir.users(g, n)]
-        intervals[n] = (start, max(reads) if reads else start + 1)
+    offset = {n: machine.write_offset(kind) for n in cycle
+              if (kind := ir.op(g, n)) in VALUE_OPS}
+    return value_intervals(cycle, offset, {n: ir.users(g, n) for n in offset})
+
+
+def value_intervals(cycle: Mapping[int, int], offset: Mapping[int, int],
+                    readers: Mapping[int, Sequence[int]]) -> dict[int, tuple[int, int]]:
+    """The live interval (start, end) of every node of `offset` (node -> write offset: the
+    nodes that write a register) issued at `cycle`: from its write to its last reader's
+    issue (`readers`: node -> the nodes that read it), one cycle when nobody reads it."""
+    intervals, when = {}, cycle.__getitem__
+    for n, write in offset.items():
+        start, reads = cycle[n] + write, readers[n]
+        intervals[n] = (start, max(map(when, reads)) if reads else start + 1)
     return intervals
 
 
