@@ -141,7 +141,11 @@ def _search_start(g: nx.DiGraph, machine: Machine, budget: int, start: Schedule,
     examples/capacity/puma560_full_host.apl the search from the justified list schedule
     (331 cycles) found nothing in 50 s, and from the unjustified one (336) it reached
     330, the bound.  The result is never longer than `start`: a search that ends longer
-    keeps `start` (`cpsat_schedule`)."""
+    keeps `start` (`cpsat_schedule`).  Past `deadline` it is `start`: the search it
+    would start cannot run, and the list runs would only overrun the time limit (by
+    1.8 s of 6 beside two busy processes under coverage tracing)."""
+    if time.monotonic() > deadline:
+        return start
     try:
         raw = replace(list_schedule(g, machine, budget, justified=False), register={})
     except ScheduleError:

@@ -128,6 +128,20 @@ def test_workers_must_be_positive():
         cpsat_schedule(tree(4), workers=0)
 
 
+def test_past_its_deadline_the_search_start_makes_no_list_run(monkeypatch):
+    # the search it would start cannot run; its list runs only overran the time limit
+    from apacc.sched import cpsat
+
+    g = random_graph(24, ops=60, inputs=5, outputs=3)
+    start = list_schedule(g)
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("a list schedule was made after the deadline")
+
+    monkeypatch.setattr(cpsat, "list_schedule", refuse)
+    assert cpsat._search_start(g, APAC, APAC.registers, start, time.monotonic() - 1) is start
+
+
 def test_the_time_limit_holds_beside_cpu_bound_processes():
     # Issue 11: --time-limit 60 took 244 s on a loaded machine.  Two busy processes take
     # both cores; the whole call (list schedule, model, searches) must end within the
